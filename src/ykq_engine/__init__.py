@@ -1,0 +1,27 @@
+"""ykq_engine: quasi-static curving of a two-axle railway vehicle (guiding force Y, Y/Q) with
+the buffing/draw-gear moment, after the paper in docs/method.md. Pure numerics: no Qt.
+
+Public API::
+
+    import ykq_engine
+    case = ykq_engine.paper_case()          # Ks wagon, R = 150 m, Table 4's four cases
+    result = ykq_engine.sweep(case)         # result.cases[k].Y1_kN, .Y_over_Q, ...
+    ykq_engine.save_case(case, "my.toml")
+    case = ykq_engine.load_case("my.toml")
+"""
+
+from .case import (FIELDS, Case, CaseError, Contact, CouplingCase, Method, SpeedGrid, Track, Wagon,
+                   paper_case, validate)
+from .casefile import case_from_dict, case_to_dict, dumps_case, load_case, loads_case, save_case
+from .derived import derive, speeds_kmh
+from .profile import Profile, load_profile_csv, s78
+from .sweep import CaseResult, GridResult, SweepResult, sweep, sweep_grid
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "FIELDS", "Case", "CaseError", "CaseResult", "Contact", "CouplingCase", "GridResult", "Method",
+    "Profile", "SpeedGrid", "SweepResult", "Track", "Wagon", "__version__", "case_from_dict",
+    "case_to_dict", "derive", "dumps_case", "load_case", "load_profile_csv", "loads_case",
+    "paper_case", "s78", "save_case", "speeds_kmh", "sweep", "sweep_grid", "validate",
+]

@@ -1,0 +1,351 @@
+"""The case: frozen dataclasses for every input, their field specifications and validation.
+
+Every input has a dotted key (``track.radius_m``), the key of the case file (TOML) and the
+``objectName`` of the GUI widget that edits it. ``FIELDS`` holds, per key, the unit, the allowed
+range, the meaning and the paper's equation; validation, the GUI's tooltips and the Excel
+Inputs sheet all read it.
+
+Defaults are the paper's example (Ks flat wagon, section 2.2). The method default of a new case
+is the ``consistent`` variant; ``paper_case()`` uses the ``paper`` variant.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields, replace
+
+from .coupling import B36_PRESETS, PRESETS, WITHOUT_MOMENT
+from .profile import Profile, s78
+
+
+@dataclass(frozen=True)
+class FieldSpec:
+    key: str
+    unit: str
+    minimum: float | None
+    maximum: float | None
+    meaning: str
+    equation: str = ""
+    kind: type = float
+    optional: bool = False  # None allowed: the engine derives the value
+
+
+def _f(key, unit, lo, hi, meaning, eq="", kind=float, optional=False):
+    return FieldSpec(key, unit, lo, hi, meaning, eq, kind, optional)
+
+
+FIELDS: dict[str, FieldSpec] = {s.key: s for s in (
+    _f("wagon.tare_t", "t", 1.0, 200.0, "wagon tare (empty mass)", "eq. (23): G_cs = tare - 2 M_axle"),
+    _f("wagon.axle_mass_t", "t", 0.1, 5.0, "mass of one wheelset (unsprung)", "eq. (23)"),
+    _f("wagon.wheel_load_t", "t", 0.5, 20.0, "static wheel load Q0 (1 t = 10 kN, as in Table 4)", "eqs. (13)-(15), (25)"),
+    _f("wagon.pitch_m", "m", 2.0, 20.0, "wheelbase a (distance between the axles)", "eqs. (3)-(4), (20)-(22)"),
+    _f("wagon.wheel_radius_m", "m", 0.2, 0.7, "nominal rolling radius r", "eqs. (5)-(9)"),
+    _f("wagon.lateral_surface_m2", "m2", 0.0, 200.0, "lateral surface S_c exposed to the wind", "eq. (24)"),
+    _f("wagon.cg_height_m", "m", 0.2, 5.0, "height h_c of the centrifugal force above the rail", "eq. (25)"),
+    _f("wagon.wind_height_m", "m", 0.2, 6.0, "height h_v of the wind force above the rail", "eq. (25)"),
+    _f("wagon.flexibility", "-", 0.0, 1.0, "vehicle flexibility coefficient S", "eq. (23)"),
+    _f("track.radius_m", "m", 100.0, 350.0, "curve radius R (above 350 m give track.overwidening_mm; up to 3000 m)", "Table 1, eqs. (1)-(4)"),
+    _f("track.half_gauge_m", "m", 0.5, 1.0, "half distance e between the contact points", "eqs. (5)-(7), (20)-(23), (25)"),
+    _f("track.cant_deficiency_mm", "mm", 0.0, 250.0, "admissible cant deficiency I", "V_max"),
+    _f("track.cant_mm", "mm", 0.0, 200.0, "cant h; empty: eq. (1) from R", "eq. (1)", optional=True),
+    _f("track.overwidening_mm", "mm", 0.0, 40.0, "gauge over-widening S; empty: Table 1 from R", "Table 1", optional=True),
+    _f("track.base_clearance_mm", "mm", 0.0, 30.0, "play of the wheelset in straight track (the 10 in sigma = 10 + S)", "sigma = 10 + S"),
+    _f("track.wind_pressure_daN_m2", "daN/m2", 0.0, 300.0, "specific wind pressure W", "eq. (24)"),
+    _f("contact.rail_head_radius_m", "m", 0.05, 2.0, "transverse radius rho_s of the rail head", "eq. (9)"),
+    _f("contact.shear_modulus_tf_cm2", "tf/cm2", 100.0, 2000.0, "shear modulus G of wheel and rail", "eq. (13)"),
+    _f("contact.poisson_ratio", "-", 0.0, 0.5, "Poisson's ratio", "eq. (13)"),
+    _f("contact.friction_c0", "-", 0.0, 1.0, "friction law mu = c0 + c1 Q + c2 Q^2 (Q in t): c0", "eq. (15)"),
+    _f("contact.friction_c1", "1/t", -1.0, 1.0, "friction law: c1", "eq. (15)"),
+    _f("contact.friction_c2", "1/t2", -0.1, 0.1, "friction law: c2", "eq. (15)"),
+    _f("speed.first_kmh", "km/h", 0.0, 200.0, "first speed of the grid", ""),
+    _f("speed.step_kmh", "km/h", 0.1, 50.0, "speed step of the grid", ""),
+    _f("speed.include_vmax", "", None, None, "add V_max as the last speed", "", kind=bool),
+    _f("coupling.label", "", None, None, "name of the coupling case", "", kind=str),
+    _f("coupling.enabled", "", None, None, "compute this coupling case", "", kind=bool),
+    _f("coupling.preset", "", None, None, "preset it was made from: without, b36_none, b36_half, b36_full or custom", "", kind=str),
+    _f("coupling.compression_mm", "mm", 0.0, 200.0, "buffer compression C_T (ERRI B36 RP 32)", ""),
+    _f("coupling.force_kN", "kN", 0.0, 2000.0, "buffing/draw-gear force F_TLC", "eq. (19)"),
+    _f("coupling.bg_m", "m", 0.0, 2.0, "distance BG between draw-gear and buffer axes", "eq. (19)"),
+    _f("method.variant", "", None, None, "paper (reproduces Table 4), consistent (printed equations read consistently) or custom", "", kind=str),
+    _f("method.a1_lateral_lever_p_plus_half_pitch", "", None, None, "A1: F_cn + F_v act with lever p + a/2 about the pole (paper's program) instead of p - a/2", "eqs. (20)-(22)", kind=bool),
+    _f("method.a2_wind_always_exterior", "", None, None, "A2: the wind enters the equilibrium as +F_v at every speed instead of with F_cn's orientation", "eqs. (20)-(22), (24)", kind=bool),
+    _f("method.a3_eta_zero", "", None, None, "A3: eta = 0 (K = 1, levers e) instead of eq. (7)", "eq. (7)", kind=bool),
+    _f("method.a4_overwidening_contact", "", None, None, "A4: interior creepage -(e+S)/R, levers e - y_c and e + S + y_c", "eqs. (5)-(6), (20)-(22)", kind=bool),
+    _f("method.a5_load_transfer_wind_slip", "", None, None, "A5: in dQ the wind counts +0.043 kN while F_cn < 0 (the paper program's slip)", "eq. (25)", kind=bool),
+    _f("method.a6_half_wind", "", None, None, "A6: F_v = S_c W / 2 (Table 4's 1.043 kN) instead of S_c W", "eq. (24)", kind=bool),
+)}
+
+#: friction of eq. (15) as printed
+PAPER_FRICTION = (0.35, -0.02425, 0.001)
+
+MAX_SPEEDS = 5000
+MAX_COUPLING_CASES = 12
+MAX_LABEL_CHARS = 80
+RADIUS_MAX_WITH_EXPLICIT_S_M = 3000.0
+
+
+@dataclass(frozen=True)
+class Wagon:
+    tare_t: float = 13.2
+    axle_mass_t: float = 1.1
+    wheel_load_t: float = 4.3
+    pitch_m: float = 9.0
+    wheel_radius_m: float = 0.46
+    lateral_surface_m2: float = 4.17
+    cg_height_m: float = 1.1
+    wind_height_m: float = 1.1
+    flexibility: float = 0.3
+
+
+@dataclass(frozen=True)
+class Track:
+    radius_m: float = 150.0
+    half_gauge_m: float = 0.75
+    cant_deficiency_mm: float = 90.0
+    cant_mm: float | None = None
+    overwidening_mm: float | None = None
+    base_clearance_mm: float = 10.0
+    wind_pressure_daN_m2: float = 50.0
+
+
+@dataclass(frozen=True)
+class Contact:
+    rail_head_radius_m: float = 0.3
+    shear_modulus_tf_cm2: float = 840.0
+    poisson_ratio: float = 0.3
+    friction_c0: float = PAPER_FRICTION[0]
+    friction_c1: float = PAPER_FRICTION[1]
+    friction_c2: float = PAPER_FRICTION[2]
+    profile: Profile = field(default_factory=s78)
+
+    @property
+    def friction(self) -> tuple[float, float, float]:
+        return (self.friction_c0, self.friction_c1, self.friction_c2)
+
+
+@dataclass(frozen=True)
+class CouplingCase:
+    label: str
+    enabled: bool = True
+    preset: str = "custom"
+    compression_mm: float = 0.0
+    force_kN: float = 0.0
+    bg_m: float = 0.0
+
+    @classmethod
+    def from_preset(cls, key: str, label: str | None = None, enabled: bool = True) -> "CouplingCase":
+        p = PRESETS[key]
+        return cls(label or p.label, enabled, p.key, p.compression_mm, p.force_kN, p.bg_m)
+
+    @property
+    def moment_kNm(self) -> float:
+        return self.bg_m * self.force_kN  # eq. (19)
+
+
+@dataclass(frozen=True)
+class SpeedGrid:
+    first_kmh: float = 2.0
+    step_kmh: float = 2.0
+    include_vmax: bool = True
+
+
+@dataclass(frozen=True)
+class Method:
+    variant: str = "consistent"
+    a1_lateral_lever_p_plus_half_pitch: bool = False
+    a2_wind_always_exterior: bool = False
+    a3_eta_zero: bool = False
+    a4_overwidening_contact: bool = False
+    a5_load_transfer_wind_slip: bool = False
+    a6_half_wind: bool = False
+
+    @classmethod
+    def paper(cls) -> "Method":
+        return cls("paper", True, True, True, True, True, True)
+
+    @classmethod
+    def consistent(cls) -> "Method":
+        return cls("consistent")
+
+    @classmethod
+    def for_variant(cls, variant: str) -> "Method":
+        return {"paper": cls.paper, "consistent": cls.consistent}[variant]()
+
+    @property
+    def switches(self) -> dict[str, bool]:
+        return {f.name: getattr(self, f.name) for f in fields(self) if f.name != "variant"}
+
+    def with_switch(self, name: str, value: bool) -> "Method":
+        """Change one switch; the variant becomes the one the switches now match, else custom."""
+        m = replace(self, **{name: value})
+        return replace(m, variant=m.matching_variant())
+
+    def matching_variant(self) -> str:
+        for v in ("paper", "consistent"):
+            if self.switches == Method.for_variant(v).switches:
+                return v
+        return "custom"
+
+
+def default_couplings() -> tuple[CouplingCase, ...]:
+    """The paper's four cases (1)-(4): without moment, then the three B36 RP 32 presets."""
+    return (CouplingCase.from_preset(WITHOUT_MOMENT.key),) + tuple(
+        CouplingCase.from_preset(p.key) for p in B36_PRESETS)
+
+
+@dataclass(frozen=True)
+class Case:
+    name: str = "new case"
+    wagon: Wagon = field(default_factory=Wagon)
+    track: Track = field(default_factory=Track)
+    contact: Contact = field(default_factory=Contact)
+    couplings: tuple[CouplingCase, ...] = field(default_factory=default_couplings)
+    speed: SpeedGrid = field(default_factory=SpeedGrid)
+    method: Method = field(default_factory=Method)
+
+    def get(self, key: str):
+        """Value of a dotted key, e.g. ``case.get("track.radius_m")``."""
+        section, name = key.split(".", 1)
+        return getattr(getattr(self, section), name)
+
+    def set(self, key: str, value) -> "Case":
+        """A copy with one dotted key changed (``method.variant`` resets the switches)."""
+        section, name = key.split(".", 1)
+        if section == "method":
+            if name == "variant":
+                return replace(self, method=Method.for_variant(value) if value in ("paper", "consistent")
+                               else replace(self.method, variant=value))
+            return replace(self, method=self.method.with_switch(name, value))
+        return replace(self, **{section: replace(getattr(self, section), **{name: value})})
+
+    def set_coupling(self, index: int, **changes) -> "Case":
+        cs = list(self.couplings)
+        cs[index] = replace(cs[index], **changes)
+        return replace(self, couplings=tuple(cs))
+
+
+def paper_case() -> Case:
+    """The paper's example: Ks flat wagon on R = 150 m, speeds 2...42 km/h and V_max, the four
+    coupling cases of Table 4, method variant ``paper``."""
+    return Case(name="Ks flat wagon, R = 150 m (paper, Table 4)", method=Method.paper())
+
+
+class CaseError(ValueError):
+    """A case with invalid fields. ``problems`` lists (key, value, message); ``str()`` gives
+    one line per problem: ``track.radius_m = -150: must be between 100 and 350 m``."""
+
+    def __init__(self, problems: list[tuple[str, object, str]]):
+        self.problems = list(problems)
+        super().__init__("\n".join(format_problem(*p) for p in self.problems))
+
+
+def format_problem(key: str, value, message: str) -> str:
+    if value is _MISSING:
+        return f"{key}: {message}"
+    return f"{key} = {_show(value)}: {message}"
+
+
+_MISSING = object()
+
+
+def _show(value) -> str:
+    if isinstance(value, float):
+        return f"{value:g}"
+    if isinstance(value, str):
+        return repr(value)
+    return str(value)
+
+
+def range_text(spec: FieldSpec) -> str:
+    unit = f" {spec.unit}" if spec.unit and spec.unit != "-" else ""
+    return f"must be between {spec.minimum:g} and {spec.maximum:g}{unit}"
+
+
+def check_number(spec: FieldSpec, value, maximum: float | None = None) -> str | None:
+    """The problem with one numeric value, or None."""
+    if spec.optional and value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return f"must be a number ({spec.unit})" if spec.unit else "must be a number"
+    if not math.isfinite(value):
+        return "must be a finite number"
+    hi = spec.maximum if maximum is None else maximum
+    if value < spec.minimum or value > hi:
+        return range_text(replace(spec, maximum=hi))
+    return None
+
+
+def validate(case: Case) -> list[tuple[str, object, str]]:
+    """Every problem of a case, as (key, value, message); empty when the case is valid."""
+    from . import derived  # local: derived imports case
+
+    out: list[tuple[str, object, str]] = []
+    if not isinstance(case.name, str) or not case.name.strip():
+        out.append(("name", case.name, "must be a non-empty text"))
+    elif len(case.name) > 200:
+        out.append(("name", case.name[:20] + "...", "must be at most 200 characters"))
+    for section in ("wagon", "track", "contact", "speed"):
+        obj = getattr(case, section)
+        for f in fields(obj):
+            if f.name == "profile":
+                continue
+            key = f"{section}.{f.name}"
+            spec = FIELDS[key]
+            value = getattr(obj, f.name)
+            if spec.kind is bool:
+                if not isinstance(value, bool):
+                    out.append((key, value, "must be true or false"))
+                continue
+            limit = None
+            if key == "track.radius_m" and isinstance(case.track.overwidening_mm, (int, float)):
+                limit = RADIUS_MAX_WITH_EXPLICIT_S_M
+            msg = check_number(spec, value, limit)
+            if msg:
+                if key == "track.radius_m" and limit is None and isinstance(value, (int, float)) \
+                        and math.isfinite(value) and value > spec.maximum:
+                    msg += (" (Table 1 gives the over-widening up to 350 m only; for a wider curve "
+                            "give track.overwidening_mm, then up to 3000 m)")
+                out.append((key, value, msg))
+    out.extend(case.contact.profile.problems())
+    m = case.method
+    if m.variant not in ("paper", "consistent", "custom"):
+        out.append(("method.variant", m.variant, "must be 'paper', 'consistent' or 'custom'"))
+    for name, value in m.switches.items():
+        if not isinstance(value, bool):
+            out.append((f"method.{name}", value, "must be true or false"))
+    if not isinstance(case.couplings, tuple) or not case.couplings:
+        out.append(("coupling", _MISSING, "needs at least one coupling case"))
+    elif len(case.couplings) > MAX_COUPLING_CASES:
+        out.append(("coupling", len(case.couplings), f"at most {MAX_COUPLING_CASES} coupling cases"))
+    else:
+        for i, c in enumerate(case.couplings, 1):
+            pre = f"coupling[{i}]"
+            if not isinstance(c.label, str) or not c.label.strip():
+                out.append((f"{pre}.label", c.label, "must be a non-empty text"))
+            elif len(c.label) > MAX_LABEL_CHARS:
+                out.append((f"{pre}.label", c.label[:20] + "...", f"must be at most {MAX_LABEL_CHARS} characters"))
+            if not isinstance(c.enabled, bool):
+                out.append((f"{pre}.enabled", c.enabled, "must be true or false"))
+            if c.preset not in (*PRESETS, "custom"):
+                out.append((f"{pre}.preset", c.preset, "must be one of " + ", ".join((*PRESETS, "custom"))))
+            for name in ("compression_mm", "force_kN", "bg_m"):
+                msg = check_number(FIELDS[f"coupling.{name}"], getattr(c, name))
+                if msg:
+                    out.append((f"{pre}.{name}", getattr(c, name), msg))
+    if out:
+        return out
+    # cross-field checks, only on a case whose single fields are valid
+    w = case.wagon
+    if 2 * w.axle_mass_t >= w.tare_t:
+        out.append(("wagon.axle_mass_t", w.axle_mass_t,
+                    f"two wheelsets ({2 * w.axle_mass_t:g} t) must weigh less than the tare ({w.tare_t:g} t)"))
+    out.extend(derived.problems(case))
+    return out
+
+
+def check(case: Case) -> Case:
+    """Return the case if valid, else raise CaseError with every problem."""
+    problems = validate(case)
+    if problems:
+        raise CaseError(problems)
+    return case

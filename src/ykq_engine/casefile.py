@@ -1,0 +1,224 @@
+"""Case files in TOML: one file holds a whole case. Save and load round-trip exactly.
+
+Layout (``examples/paper_ks_r150.toml``)::
+
+    name = "..."
+    [wagon]    tare_t, axle_mass_t, wheel_load_t, pitch_m, wheel_radius_m, lateral_surface_m2,
+               cg_height_m, wind_height_m, flexibility
+    [track]    radius_m, half_gauge_m, cant_deficiency_mm, [cant_mm], [overwidening_mm],
+               base_clearance_mm, wind_pressure_daN_m2
+    [contact]  rail_head_radius_m, shear_modulus_tf_cm2, poisson_ratio, friction_c0..c2
+    [contact.profile]  name (= "S78" for the bundled table) [, lateral_mm, delta_r_mm]
+    [speed]    first_kmh, step_kmh, include_vmax
+    [method]   variant, a1_... a6_...
+    [[coupling]] label, enabled, preset, compression_mm, force_kN, bg_m   (one per case)
+
+A missing key takes the paper's value; cant_mm and overwidening_mm absent mean "from eq. (1)
+and Table 1". Unknown keys, wrong types, NaN and values out of range are errors, all reported
+at once (``CaseError``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import fields, replace
+from pathlib import Path
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib
+import tomli_w
+
+from .atomic import write_atomic
+from .case import (FIELDS, Case, CaseError, Contact, CouplingCase, Method, SpeedGrid, Track, Wagon,
+                   _MISSING, validate)
+from .profile import BUILTIN_NAME, Profile, s78
+
+_SECTIONS = {"wagon": Wagon, "track": Track, "contact": Contact, "speed": SpeedGrid, "method": Method}
+
+
+def case_to_dict(case: Case) -> dict:
+    out: dict = {"name": case.name}
+    for section in ("wagon", "track", "contact", "speed", "method"):
+        obj = getattr(case, section)
+        sec = {}
+        for f in fields(obj):
+            v = getattr(obj, f.name)
+            if f.name == "profile":
+                prof = {"name": v.name}
+                if not v.is_builtin:
+                    prof["lateral_mm"] = [float(x) for x in v.lateral_mm]
+                    prof["delta_r_mm"] = [float(x) for x in v.delta_r_mm]
+                sec["profile"] = prof
+            elif v is not None:
+                sec[f.name] = v
+        out[section] = sec
+    out["coupling"] = [{f.name: getattr(c, f.name) for f in fields(c)} for c in case.couplings]
+    return out
+
+
+def dumps_case(case: Case) -> str:
+    return tomli_w.dumps(case_to_dict(case))
+
+
+def save_case(case: Case, path) -> Path:
+    """Validate and write the case as TOML, atomically."""
+    problems = validate(case)
+    if problems:
+        raise CaseError(problems)
+    return write_atomic(path, dumps_case(case).encode("utf-8"))
+
+
+def _typed(key: str, value, kind, problems) -> object:
+    """Convert a TOML value to the field's type, or record a problem and return _MISSING."""
+    if kind is bool:
+        if isinstance(value, bool):
+            return value
+        problems.append((key, value, "must be true or false"))
+    elif kind is str:
+        if isinstance(value, str):
+            return value
+        problems.append((key, value, "must be a text"))
+    else:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            problems.append((key, value, "must be a number"))
+        elif not math.isfinite(value):
+            problems.append((key, value, "must be a finite number"))
+        else:
+            return float(value)
+    return _MISSING
+
+
+def _section(name: str, cls, data, problems, prefix=None):
+    prefix = prefix or name
+    if not isinstance(data, dict):
+        problems.append((prefix, data, "must be a table"))
+        return {}
+    known = {f.name for f in fields(cls)}
+    values = {}
+    for k, v in data.items():
+        key = f"{prefix}.{k}"
+        if k not in known or (k == "profile" and cls is not Contact):
+            problems.append((key, _MISSING, "unknown key"))
+            continue
+        if k == "profile":
+            prof = _profile(v, problems)
+            if prof is not None:
+                values[k] = prof
+            continue
+        spec = FIELDS[f"{name}.{k}"]
+        t = _typed(key, v, spec.kind, problems)
+        if t is not _MISSING:
+            values[k] = t
+    return values
+
+
+def _profile(data, problems) -> Profile | None:
+    key = "contact.profile"
+    if not isinstance(data, dict):
+        problems.append((key, data, "must be a table with name [, lateral_mm, delta_r_mm]"))
+        return None
+    for k in data:
+        if k not in ("name", "lateral_mm", "delta_r_mm"):
+            problems.append((f"{key}.{k}", _MISSING, "unknown key"))
+    name = data.get("name", BUILTIN_NAME)
+    if not isinstance(name, str):
+        problems.append((f"{key}.name", name, "must be a text"))
+        return None
+    has = ("lateral_mm" in data, "delta_r_mm" in data)
+    if not any(has):
+        if name != BUILTIN_NAME:
+            problems.append((f"{key}.name", name, f"only the bundled '{BUILTIN_NAME}' may be given "
+                             "without points; add lateral_mm and delta_r_mm"))
+            return None
+        return s78()
+    if not all(has):
+        problems.append((key, _MISSING, "needs both lateral_mm and delta_r_mm"))
+        return None
+    pts = []
+    for k in ("lateral_mm", "delta_r_mm"):
+        v = data[k]
+        if not isinstance(v, list) or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v):
+            problems.append((f"{key}.{k}", v, "must be a list of numbers"))
+            return None
+        pts.append(tuple(float(x) for x in v))
+    return Profile(name, pts[0], pts[1])
+
+
+def case_from_dict(data: dict) -> Case:
+    """Build and validate a case from a TOML-like dict; CaseError lists every problem."""
+    problems: list = []
+    if not isinstance(data, dict):
+        raise CaseError([("case", _MISSING, "must be a TOML table")])
+    known = {"name", "coupling", *_SECTIONS}
+    for k in data:
+        if k not in known:
+            problems.append((k, _MISSING, "unknown key"))
+    name = data.get("name", Case().name)
+    if not isinstance(name, str):
+        problems.append(("name", name, "must be a text"))
+        name = Case().name
+    parts = {}
+    for section, cls in _SECTIONS.items():
+        values = _section(section, cls, data.get(section, {}), problems)
+        if section == "method":
+            parts[section] = _method(values, problems)
+        else:
+            parts[section] = replace(cls(), **values)
+    couplings = []
+    raw = data.get("coupling", None)
+    if raw is None:
+        couplings = list(Case().couplings)
+    elif not isinstance(raw, list):
+        problems.append(("coupling", raw, "must be an array of tables [[coupling]]"))
+    else:
+        for i, item in enumerate(raw, 1):
+            values = _section("coupling", CouplingCase, item, problems, prefix=f"coupling[{i}]")
+            if "label" not in values:
+                if isinstance(item, dict) and "label" not in item:
+                    problems.append((f"coupling[{i}].label", _MISSING, "is required"))
+                values["label"] = "?"
+            couplings.append(CouplingCase(**values))
+    if problems:
+        raise CaseError(problems)
+    case = Case(name=name, couplings=tuple(couplings), **parts)
+    problems = validate(case)
+    if problems:
+        raise CaseError(problems)
+    return case
+
+
+def _method(values: dict, problems) -> Method:
+    variant = values.pop("variant", None)
+    if variant is None:
+        variant = "custom" if values else Method().variant
+    if variant in ("paper", "consistent"):
+        base = Method.for_variant(variant)
+        for k, v in values.items():
+            if getattr(base, k) != v:
+                problems.append((f"method.{k}", v, f"contradicts method.variant = '{variant}' "
+                                 f"(which sets it {str(getattr(base, k)).lower()}); "
+                                 "use variant = 'custom' to mix switches"))
+        return base
+    return replace(Method(), variant=variant, **values)
+
+
+def loads_case(text: str, source: str = "<text>") -> Case:
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError([(source, _MISSING, f"is not valid TOML: {exc}")]) from exc
+    return case_from_dict(data)
+
+
+def load_case(path) -> Case:
+    """Read and validate a case file; CaseError (a ValueError) names every bad field."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError as exc:
+        raise CaseError([(str(p), _MISSING, "no such file")]) from exc
+    except (OSError, UnicodeDecodeError) as exc:
+        raise CaseError([(str(p), _MISSING, f"cannot be read ({exc})")]) from exc
+    return loads_case(text, str(p))

@@ -1,0 +1,81 @@
+"""Wheel-rail contact: Hertz (eq. 9, Table 2, eq. 10), Kalker (Table 3), profile constant
+(eq. 13), reduced creep coefficient chi (eq. 14) and friction mu(Q) (eq. 15).
+
+Readings of the garbled print (docs/method.md):
+
+* eq. (9): (A+B) = (r + rho)/(r rho) and (A-B) = (rho - r)/(r rho), i.e. the sum and the
+  difference of the principal curvatures of wheel (r, longitudinal) and rail head (rho,
+  transverse); cos(beta) = |A-B|/(A+B) = |r - rho|/(r + rho).
+* eq. (13): K = m n [3 sqrt(G) (1 - nu) / (2 (A+B))]^(2/3), so that G (a b) = K N^(2/3) is
+  Hertz's contact area (sqrt(G) to the power 2/3 is G^(1/3)).
+* eq. (14): chi = G (a b) / N * (c11 + c22)/2, dimensionless; N is the wheel load.
+
+Units: radii m, G kN/m^2, loads kN, so G(ab)/N is dimensionless.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .interpolation import lagrange3
+from .units import kN_to_tf
+
+#: Table 2: beta [deg] -> Hertz coefficients m, n (beta = 0, where m is infinite, is left out)
+TABLE2_BETA_DEG = (90.0, 80.0, 70.0, 60.0, 50.0, 40.0, 30.0, 20.0, 10.0)
+TABLE2_M = (1.0, 1.128, 1.284, 1.486, 1.754, 2.136, 2.731, 3.778, 6.612)
+TABLE2_N = (1.0, 0.893, 0.802, 0.717, 0.641, 0.567, 0.493, 0.408, 0.319)
+
+#: Table 3: g = a/b -> Kalker's coefficients c11, c22
+TABLE3_G = (1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1)
+TABLE3_C11 = (4.3, 4.4, 4.54, 4.72, 4.96, 5.27, 5.74, 6.52, 7.97, 11.92)
+TABLE3_C22 = (3.72, 3.87, 4.06, 4.29, 4.6, 5.02, 5.63, 6.59, 8.43, 13.35)
+
+
+def curvature_sum_per_m(wheel_radius_m, rail_head_radius_m):
+    """(A+B) = (r + rho)/(r rho) [1/m], eq. (9)."""
+    return (wheel_radius_m + rail_head_radius_m) / (wheel_radius_m * rail_head_radius_m)
+
+
+def hertz_angle_deg(wheel_radius_m, rail_head_radius_m):
+    """beta with cos(beta) = |A-B|/(A+B) = |r - rho|/(r + rho), eq. (9)."""
+    cosb = np.abs(wheel_radius_m - rail_head_radius_m) / (wheel_radius_m + rail_head_radius_m)
+    return np.degrees(np.arccos(cosb))
+
+
+def hertz_mn(beta_deg):
+    """Hertz coefficients (m, n) from Table 2 by three-point Lagrange interpolation."""
+    return lagrange3(TABLE2_BETA_DEG, TABLE2_M, beta_deg), lagrange3(TABLE2_BETA_DEG, TABLE2_N, beta_deg)
+
+
+def ellipse_ratio(m, n):
+    """g = a/b = n/m, eq. (10)."""
+    return n / m
+
+
+def kalker_c11_c22(g):
+    """Kalker's coefficients (c11, c22) from Table 3 by three-point Lagrange interpolation."""
+    return lagrange3(TABLE3_G, TABLE3_C11, g), lagrange3(TABLE3_G, TABLE3_C22, g)
+
+
+def profile_constant(m, n, shear_modulus_kN_m2, poisson_ratio, curvature_sum):
+    """K = m n [3 sqrt(G)(1 - nu) / (2 (A+B))]^(2/3), eq. (13), in kN^(1/3)."""
+    return m * n * (3.0 * np.sqrt(shear_modulus_kN_m2) * (1.0 - poisson_ratio) / (2.0 * curvature_sum)) ** (2.0 / 3.0)
+
+
+def reduced_creep_coefficient(wheel_load_kN, wheel_radius_m, rail_head_radius_m,
+                              shear_modulus_kN_m2, poisson_ratio):
+    """chi = G (ab)/N (c11 + c22)/2 with G (ab) = K N^(2/3), eqs. (9)-(14). Vectorised."""
+    beta = hertz_angle_deg(wheel_radius_m, rail_head_radius_m)
+    m, n = hertz_mn(beta)
+    c11, c22 = kalker_c11_c22(ellipse_ratio(m, n))
+    k = profile_constant(m, n, shear_modulus_kN_m2, poisson_ratio,
+                         curvature_sum_per_m(wheel_radius_m, rail_head_radius_m))
+    g_ab = k * np.asarray(wheel_load_kN, dtype=float) ** (2.0 / 3.0)  # G (a b) = K N^(2/3)
+    return g_ab / wheel_load_kN * (c11 + c22) / 2.0  # eq. (14)
+
+
+def friction_coefficient(wheel_load_kN, coefficients=(0.35, -0.02425, 0.001)):
+    """mu = 0.35 - 0.02425 Q + 0.001 Q^2 with Q in tonnes, eq. (15)."""
+    q_t = kN_to_tf(np.asarray(wheel_load_kN, dtype=float))
+    c0, c1, c2 = coefficients
+    return c0 + c1 * q_t + c2 * q_t * q_t

@@ -1,0 +1,124 @@
+"""Values the engine derives from a case: cant h, over-widening S, clearance sigma, V_max,
+polar distances p_c and p_s, Q0, G_cs, F_v and the speed grid. Also the cross-field checks
+(profile coverage, Hertz/Kalker table range, friction, wheel unloading)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import contact, forces, geometry, track
+from .units import daN_m2_to_kN_m2, mm_to_m, tf_cm2_to_kN_m2, tf_to_kN
+
+
+@dataclass(frozen=True)
+class Derived:
+    cant_mm: float
+    overwidening_mm: float
+    clearance_mm: float
+    vmax_kmh: float
+    p_rope_m: float
+    p_secant_m: float
+    wheel_load_kN: float
+    suspended_mass_t: float
+    wind_kN: float
+    flange_contact_mm: float  # y_c of an axle at the exterior rail: +c/2
+
+    def as_rows(self) -> list[tuple[str, float, str, str]]:
+        """(symbol, value, unit, meaning) rows for display and reports."""
+        return [
+            ("h", self.cant_mm, "mm", "cant, eq. (1)"),
+            ("S", self.overwidening_mm, "mm", "over-widening, Table 1"),
+            ("sigma", self.clearance_mm, "mm", "clearance of the axle in the track, 10 + S"),
+            ("V_max", self.vmax_kmh, "km/h", "maximum speed sqrt(R/11.8 (h + I))"),
+            ("p_c", self.p_rope_m, "m", "polar distance, rope position (a/2)"),
+            ("p_s", self.p_secant_m, "m", "polar distance, secant position (a/2 + R sigma/a)"),
+            ("Q0", self.wheel_load_kN, "kN", "static wheel load"),
+            ("G_cs", self.suspended_mass_t, "t", "suspended mass, tare - 2 axle masses"),
+            ("F_v", self.wind_kN, "kN", "wind force, eq. (24)"),
+        ]
+
+
+def derive(case) -> Derived:
+    t, w = case.track, case.wagon
+    s = t.overwidening_mm if t.overwidening_mm is not None else track.overwidening_mm(t.radius_m)
+    h = t.cant_mm if t.cant_mm is not None else track.cant_mm(t.radius_m)
+    sigma = track.clearance_mm(s, t.base_clearance_mm)
+    return Derived(
+        cant_mm=float(h),
+        overwidening_mm=float(s),
+        clearance_mm=float(sigma),
+        vmax_kmh=float(track.vmax_kmh(t.radius_m, h, t.cant_deficiency_mm)),
+        p_rope_m=geometry.rope_polar_distance_m(w.pitch_m),
+        p_secant_m=geometry.secant_polar_distance_m(w.pitch_m, t.radius_m, mm_to_m(sigma)),
+        wheel_load_kN=tf_to_kN(w.wheel_load_t),
+        suspended_mass_t=w.tare_t - 2.0 * w.axle_mass_t,
+        wind_kN=forces.wind_kN(w.lateral_surface_m2, daN_m2_to_kN_m2(t.wind_pressure_daN_m2),
+                               0.5 if case.method.a6_half_wind else 1.0),
+        flange_contact_mm=t.base_clearance_mm / 2.0,
+    )
+
+
+def speeds_kmh(case, vmax: float | None = None) -> np.ndarray:
+    """The speed grid: first, first + step, ... up to V_max, then V_max itself if asked for
+    and not already on the grid (within 1e-9 km/h)."""
+    sp = case.speed
+    vmax = derive(case).vmax_kmh if vmax is None else vmax
+    n = int(math.floor((vmax - sp.first_kmh) / sp.step_kmh + 1e-9)) + 1 if vmax >= sp.first_kmh else 0
+    grid = sp.first_kmh + sp.step_kmh * np.arange(max(n, 0))
+    if sp.include_vmax and (grid.size == 0 or vmax - grid[-1] > 1e-9):
+        grid = np.append(grid, vmax)
+    return grid
+
+
+def problems(case) -> list[tuple[str, object, str]]:
+    """Cross-field problems of a case whose single fields are in range."""
+    out = []
+    t, c = case.track, case.contact
+    if t.overwidening_mm is None and not (track.TABLE1_MIN_RADIUS_M <= t.radius_m <= track.TABLE1_MAX_RADIUS_M):
+        out.append(("track.radius_m", t.radius_m, "must be between 100 and 350 m (Table 1) "
+                    "unless track.overwidening_mm is given"))
+        return out
+    d = derive(case)
+    n = (d.vmax_kmh - case.speed.first_kmh) / case.speed.step_kmh + 2
+    if d.vmax_kmh < case.speed.first_kmh:
+        out.append(("speed.first_kmh", case.speed.first_kmh,
+                    f"must not exceed V_max = {d.vmax_kmh:.3f} km/h"))
+    elif n > 5000:
+        out.append(("speed.step_kmh", case.speed.step_kmh,
+                    f"gives {int(n)} speeds up to V_max; at most 5000 (use a larger step)"))
+    lo, hi = -(d.flange_contact_mm + d.overwidening_mm), d.flange_contact_mm
+    ys = c.profile.lateral_mm
+    if ys[0] > lo + 1e-12 or ys[-1] < hi - 1e-12:
+        out.append(("contact.profile.lateral_mm", f"{ys[0]:g}..{ys[-1]:g}",
+                    f"must cover {lo:g}..{hi:g} mm (flange contact at the interior and exterior rail)"))
+        return out
+    dr = c.profile.delta_r_at_mm(np.array([lo, hi]))
+    radii = case.wagon.wheel_radius_m + mm_to_m(dr)
+    beta = contact.hertz_angle_deg(radii, c.rail_head_radius_m)
+    g = contact.ellipse_ratio(*contact.hertz_mn(beta))
+    if np.any(beta < 10.0) or np.any(g < 0.1):
+        out.append(("contact.rail_head_radius_m", c.rail_head_radius_m,
+                    f"with wheel radius {case.wagon.wheel_radius_m:g} m gives beta = {float(beta.min()):.1f} deg, "
+                    f"g = {float(g.min()):.3f}: outside Tables 2 and 3 (beta >= 10 deg, g >= 0.1)"))
+    # wheel unloading at V_max: Q_i must stay positive
+    f_cn = forces.uncompensated_centrifugal_kN(d.vmax_kmh, t.radius_m, mm_to_m(d.cant_mm), t.half_gauge_m,
+                                               d.suspended_mass_t, case.wagon.flexibility)
+    f_lo = forces.uncompensated_centrifugal_kN(0.0, t.radius_m, mm_to_m(d.cant_mm), t.half_gauge_m,
+                                               d.suspended_mass_t, case.wagon.flexibility)
+    dq = max(abs(forces.load_transfer_kN(f, case.wagon.cg_height_m, math.copysign(d.wind_kN, f),
+                                         case.wagon.wind_height_m, t.half_gauge_m)) for f in (f_cn, f_lo))
+    if dq >= 0.9 * d.wheel_load_kN:
+        out.append(("wagon.wheel_load_t", case.wagon.wheel_load_t,
+                    f"the load transfer dQ = {dq:.1f} kN unloads a wheel below 10 % of Q0 = "
+                    f"{d.wheel_load_kN:.1f} kN: quasi-static curving does not apply"))
+        return out
+    qs = np.array([d.wheel_load_kN - dq, d.wheel_load_kN + dq])
+    mu = contact.friction_coefficient(qs, c.friction)
+    if np.any(mu <= 0.01) or np.any(mu > 1.5):
+        out.append(("contact.friction_c0", c.friction_c0,
+                    f"the friction law gives mu = {float(mu.min()):.3f}..{float(mu.max()):.3f} for the wheel "
+                    "loads of this case; it must stay between 0.01 and 1.5"))
+    return out

@@ -1,0 +1,25 @@
+"""Lateral forces on the vehicle: F_cn (eq. 23), F_v (eq. 24), load transfer (eq. 25)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .units import G_ACC_M_S2, KMH_PER_M_S
+
+
+def uncompensated_centrifugal_kN(speed_kmh, radius_m, cant_m, half_gauge_m, suspended_mass_t,
+                                 flexibility):
+    """F_cn = (V^2/(3.6^2 R) - g h/(2e)) G_cs (1 + S) [kN], eq. (23). G_cs in t."""
+    v = np.asarray(speed_kmh, dtype=float)
+    acc = v * v / (KMH_PER_M_S ** 2 * radius_m) - G_ACC_M_S2 * cant_m / (2.0 * half_gauge_m)
+    return acc * suspended_mass_t * (1.0 + flexibility)
+
+
+def wind_kN(lateral_surface_m2, pressure_kN_m2, factor=1.0):
+    """F_v = S_c W [kN], eq. (24); ``factor`` 0.5 is the paper's Table 4 (switch A6)."""
+    return factor * lateral_surface_m2 * pressure_kN_m2
+
+
+def load_transfer_kN(f_cn_kN, f_cn_height_m, f_v_kN, f_v_height_m, half_gauge_m):
+    """dQ = (F_cn h_c + F_v h_v) / (2e), eq. (25); Q_e = Q0 + dQ, Q_i = Q0 - dQ."""
+    return (f_cn_kN * f_cn_height_m + f_v_kN * f_v_height_m) / (2.0 * half_gauge_m)

@@ -1,0 +1,129 @@
+"""Worn wheel profile given by points: rolling-radius difference against lateral displacement.
+
+The paper enters the worn profile "S78" by points and interpolates the rolling-radius
+difference with the three-point Lagrange polynomial (eqs. 11-12, see ``interpolation``).
+
+Convention (section 2, "Sliding speeds"): a table point (y, dr) says that when the wheelset is
+displaced by y [mm] towards the flange of a wheel, that wheel's rolling radius grows by dr [mm].
+For the axle displaced by y_c (positive towards the exterior of the curve):
+
+* exterior wheel:  dr_e = dr(y_c)
+* interior wheel:  dr_i = dr(-(y_c + S))   (the over-widening S is added on the interior rail)
+
+so that dr_i < 0 when y_c > 0, the paper's sign convention. In flange contact with the exterior
+rail y_c = +c/2 (c = 10 mm play in straight track, so +5 mm), at the interior rail
+y_c = -(c/2 + S) (-30 mm for S = 25 mm); a profile must cover [-(c/2 + S), c/2].
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from .interpolation import lagrange3
+
+BUILTIN_NAME = "S78"
+
+
+@dataclass(frozen=True)
+class Profile:
+    """A wheel profile by points. ``lateral_mm`` strictly increasing."""
+
+    name: str
+    lateral_mm: tuple[float, ...]
+    delta_r_mm: tuple[float, ...]
+
+    def delta_r_at_mm(self, y_mm):
+        """Rolling-radius difference [mm] at displacement ``y_mm`` (array), eq. (12)."""
+        return lagrange3(self.lateral_mm, self.delta_r_mm, y_mm)
+
+    @property
+    def is_builtin(self) -> bool:
+        return self == s78()
+
+    def problems(self, prefix: str = "contact.profile") -> list[tuple[str, object, str]]:
+        """Validation problems as (key, value, message) triples."""
+        out = []
+        y, d = self.lateral_mm, self.delta_r_mm
+        if not isinstance(self.name, str) or not self.name.strip():
+            out.append((f"{prefix}.name", self.name, "must be a non-empty text"))
+        if len(y) != len(d):
+            out.append((f"{prefix}.delta_r_mm", len(d),
+                        f"must have as many points as {prefix}.lateral_mm ({len(y)})"))
+            return out
+        if len(y) < 3:
+            out.append((f"{prefix}.lateral_mm", len(y), "needs at least 3 points for the 3-point Lagrange interpolation"))
+            return out
+        for key, vals, lim in ((f"{prefix}.lateral_mm", y, 100.0), (f"{prefix}.delta_r_mm", d, 50.0)):
+            for v in vals:
+                if not (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)):
+                    out.append((key, v, "every point must be a finite number"))
+                    return out
+                if abs(v) > lim:
+                    out.append((key, v, f"must be between {-lim:g} and {lim:g} mm"))
+                    return out
+        if any(b <= a for a, b in zip(y, y[1:])):
+            out.append((f"{prefix}.lateral_mm", list(y), "must be strictly increasing"))
+        return out
+
+
+def _parse_points(text: str, source: str) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    rows = [r for r in csv.reader(io.StringIO(text)) if r and not r[0].lstrip().startswith("#")]
+    if rows and not _is_number(rows[0][0]):
+        rows = rows[1:]  # header
+    ys, ds = [], []
+    for lineno, row in enumerate(rows, 1):
+        if len(row) < 2 or not _is_number(row[0]) or not _is_number(row[1]):
+            raise ValueError(f"{source}: data row {lineno} {row!r}: expected two numbers "
+                             "'lateral_mm,delta_r_mm'")
+        ys.append(float(row[0]))
+        ds.append(float(row[1]))
+    return tuple(ys), tuple(ds)
+
+
+def _is_number(s: str) -> bool:
+    try:
+        return math.isfinite(float(s))
+    except ValueError:
+        return False
+
+
+def load_profile_csv(path, name: str | None = None) -> Profile:
+    """Read a profile from a CSV file with columns ``lateral_mm,delta_r_mm`` (header optional,
+    lines starting with # ignored). Raises ``ValueError`` with a readable message."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8-sig")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{p}: cannot read the profile file ({exc})") from exc
+    ys, ds = _parse_points(text, str(p))
+    prof = Profile(name or p.stem, ys, ds)
+    problems = prof.problems()
+    if problems:
+        raise ValueError("; ".join(f"{p}: {k} = {v}: {m}" for k, v, m in problems))
+    return prof
+
+
+_S78_CACHE: Profile | None = None
+
+
+def s78() -> Profile:
+    """The bundled S78 table (``data/s78_profile.csv``); see docs/method.md for its status."""
+    global _S78_CACHE
+    if _S78_CACHE is None:
+        text = resources.files("ykq_engine").joinpath("data/s78_profile.csv").read_text("utf-8")
+        ys, ds = _parse_points(text, "s78_profile.csv")
+        _S78_CACHE = Profile(BUILTIN_NAME, ys, ds)
+    return _S78_CACHE
+
+
+def wheel_delta_r_mm(profile: Profile, y_c_mm, overwidening_mm):
+    """(dr_e, dr_i) [mm] of an axle displaced by y_c [mm] (sign convention above)."""
+    y = np.asarray(y_c_mm, dtype=float)
+    return profile.delta_r_at_mm(y), profile.delta_r_at_mm(-(y + overwidening_mm))
