@@ -1,0 +1,137 @@
+"""The engine against the paper's Table 4 (``ykq-engine validate`` and ``ykq --self-test``).
+
+Tolerances: 0.002 kN for F_cn, F_v, Y1, Q_e, Q_i and 0.002 for Y/Q, every cell of the four
+coupling cases except the three misprints (data/table4_misprints.csv), which are checked
+against their corrected values instead.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from dataclasses import dataclass
+from importlib import resources
+
+import numpy as np
+
+TOLERANCE = {"kN": 0.002, "-": 0.002}
+CASE_COLUMNS = ("Y1_kN", "Q_e_kN", "Q_i_kN", "Y_over_Q")
+SPEED_MATCH_KMH = 0.0005  # the table prints V_max as 42.186
+
+
+def _read_csv(name: str) -> list[dict[str, str]]:
+    text = resources.files("ykq_engine").joinpath(f"data/{name}").read_text("utf-8")
+    lines = [ln for ln in text.splitlines() if ln and not ln.startswith("#")]
+    return list(csv.DictReader(io.StringIO("\n".join(lines))))
+
+
+def table4() -> dict[str, np.ndarray]:
+    """Table 4 as printed: column name -> array over its 22 rows."""
+    rows = _read_csv("table4.csv")
+    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
+
+
+def misprints() -> list[dict]:
+    return [dict(r, speed_kmh=float(r["speed_kmh"]), printed=float(r["printed"]),
+                 corrected=float(r["corrected"])) for r in _read_csv("table4_misprints.csv")]
+
+
+@dataclass(frozen=True)
+class Cell:
+    column: str
+    speed_kmh: float
+    paper: float
+    engine: float
+    misprint: bool  # paper holds the corrected value
+    tolerance: float
+
+    @property
+    def error(self) -> float:
+        return self.engine - self.paper
+
+    @property
+    def ok(self) -> bool:
+        return abs(self.error) <= self.tolerance
+
+
+@dataclass(frozen=True)
+class Table4Check:
+    cells: list[Cell]
+    problems: list[str]  # structural problems (missing case or speed)
+
+    @property
+    def ok(self) -> bool:
+        return not self.problems and all(c.ok for c in self.cells)
+
+    @property
+    def max_abs_error(self) -> dict[str, float]:
+        """Largest |engine - paper| per column kind (F_cn_kN, F_v_kN, Y1_kN, ...)."""
+        out: dict[str, float] = {}
+        for c in self.cells:
+            kind = c.column.split("_", 1)[1] if c.column.startswith("c") and c.column[1].isdigit() else c.column
+            out[kind] = max(out.get(kind, 0.0), abs(c.error))
+        return out
+
+    def failures(self) -> list[Cell]:
+        return [c for c in self.cells if not c.ok]
+
+    def summary(self) -> str:
+        m = self.max_abs_error
+        errs = ", ".join(f"{k} {v:.4f}" for k, v in m.items())
+        verdict = "PASS" if self.ok else "FAIL"
+        extra = f"; {len(self.failures())} cells out of tolerance" if self.failures() else ""
+        extra += "; " + "; ".join(self.problems) if self.problems else ""
+        return f"Table 4 {verdict}: max |engine - paper| {errs}{extra}"
+
+
+def compare_table4(result) -> Table4Check:
+    """Compare a sweep result of the paper case with Table 4 (misprints corrected)."""
+    t = table4()
+    fixes = {(m["column"], m["speed_kmh"]): m["corrected"] for m in misprints()}
+    problems: list[str] = []
+    cells: list[Cell] = []
+    v_eng = np.asarray(result.speed_kmh)
+    idx = []
+    for v in t["speed_kmh"]:
+        hit = np.flatnonzero(np.abs(v_eng - v) <= SPEED_MATCH_KMH)
+        if hit.size == 0:
+            problems.append(f"speed {v:g} km/h missing from the result")
+        idx.append(int(hit[0]) if hit.size else None)
+    by_number = {c.number: c for c in result.cases}
+
+    def add(column, values_engine):
+        tol = TOLERANCE["-" if column.endswith("Y_over_Q") else "kN"]
+        for row, (v, k) in enumerate(zip(t["speed_kmh"], idx)):
+            if k is None:
+                continue
+            key = (column, float(v))
+            paper = fixes.get(key, t[column][row])
+            cells.append(Cell(column, float(v), float(paper), float(values_engine[k]), key in fixes, tol))
+
+    if not result.cases:
+        problems.append("no coupling case in the result")
+        return Table4Check(cells, problems)
+    first = result.cases[0]
+    add("F_cn_kN", first.F_cn_kN)
+    add("F_v_kN", first.F_v_kN)
+    for n in (1, 2, 3, 4):
+        c = by_number.get(n)
+        if c is None:
+            problems.append(f"coupling case ({n}) missing from the result")
+            continue
+        for col in CASE_COLUMNS:
+            add(f"c{n}_{col}", getattr(c, col))
+    return Table4Check(cells, problems)
+
+
+def format_comparison(check: Table4Check) -> str:
+    """Text table: every cell with paper, engine and difference; misprints marked."""
+    lines = [f"{'column':<14}{'V [km/h]':>9}{'paper':>10}{'engine':>10}{'diff':>9}  note"]
+    for c in check.cells:
+        note = "misprint, corrected" if c.misprint else ""
+        if not c.ok:
+            note = (note + "; " if note else "") + f"OUT OF TOLERANCE {c.tolerance:g}"
+        lines.append(f"{c.column:<14}{c.speed_kmh:>9.3f}{c.paper:>10.3f}{c.engine:>10.4f}{c.error:>+9.4f}  {note}")
+    lines.extend(check.problems)
+    lines.append(check.summary())
+    return "\n".join(lines)
