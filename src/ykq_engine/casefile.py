@@ -180,9 +180,11 @@ def case_from_dict(data: dict) -> Case:
                     problems.append((f"coupling[{i}].label", _MISSING, "is required"))
                 values["label"] = "?"
             couplings.append(CouplingCase(**values))
-    if problems:
-        raise CaseError(problems)
     case = Case(name=name, couplings=tuple(couplings), **parts)
+    if problems:  # also report the range problems of the fields that did parse
+        seen = {p[0] for p in problems}
+        problems += [p for p in validate(case) if p[0] not in seen]
+        raise CaseError(problems)
     problems = validate(case)
     if problems:
         raise CaseError(problems)

@@ -1,0 +1,159 @@
+"""Command line ``ykq-engine``.
+
+    ykq-engine sweep CASE.toml [--csv PATH|-] [--xlsx OUT.xlsx]
+    ykq-engine validate
+
+Exit status: 0 success; 1 ``validate`` out of tolerance; 2 bad input (one line per problem on
+stderr, no traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import sys
+
+from . import __version__
+from .atomic import WriteError, write_atomic
+from .case import CaseError, paper_case
+from .casefile import load_case
+from .sweep import SweepResult, sweep
+
+CSV_COLUMNS = ("case", "label", "speed_kmh", "F_cn_kN", "F_v_kN", "Q_e_kN", "Q_i_kN", "Y1_kN",
+               "Y_over_Q", "position")
+CASES_PER_BLOCK = 2  # Table 4 prints two coupling cases side by side
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # exit 2 with one line, no usage dump on stderr's first line
+        sys.stderr.write(f"ykq-engine: {message}\n")
+        sys.exit(2)
+
+
+def table_text(result: SweepResult) -> str:
+    """Table-4-style text: V, F_cn, F_v, then Y1, Q_e, Q_i, Y/Q and position per coupling case,
+    two cases per block as in the paper."""
+    d = result.derived
+    out = io.StringIO()
+    out.write(f"{result.case.name}\n")
+    out.write(f"R = {result.case.track.radius_m:g} m, h = {d.cant_mm:g} mm, S = {d.overwidening_mm:g} mm, "
+              f"sigma = {d.clearance_mm:g} mm, V_max = {d.vmax_kmh:.3f} km/h, p_c = {d.p_rope_m:.3f} m, "
+              f"p_s = {d.p_secant_m:.3f} m, Q0 = {d.wheel_load_kN:g} kN; method {result.case.method.variant}\n")
+    if not result.cases:
+        out.write("no coupling case enabled\n")
+        return out.getvalue()
+    cases = result.cases
+    for b in range(0, len(cases), CASES_PER_BLOCK):
+        block = cases[b:b + CASES_PER_BLOCK]
+        out.write("\n")
+        head1 = f"{'':>9}{'':>9}{'':>8}" + "".join(f"  {('(%d) %s' % (c.number, c.label))[:44]:<44}" for c in block)
+        head2 = f"{'V':>9}{'F_cn':>9}{'F_v':>8}" + "".join(
+            f"  {'Y1':>8}{'Q_e':>8}{'Q_i':>8}{'Y/Q':>7}{'pos.':>8}    " for _ in block)
+        head3 = f"{'[km/h]':>9}{'[kN]':>9}{'[kN]':>8}" + "".join(
+            f"  {'[kN]':>8}{'[kN]':>8}{'[kN]':>8}{'[-]':>7}{'':>8}    " for _ in block)
+        out.write(head1.rstrip() + "\n" + head2.rstrip() + "\n" + head3.rstrip() + "\n")
+        first = block[0]
+        for k, v in enumerate(result.speed_kmh):
+            vtxt = f"{v:.3f}" if abs(v - d.vmax_kmh) < 1e-9 else f"{v:g}"
+            line = f"{vtxt:>9}{first.F_cn_kN[k]:>9.3f}{first.F_v_kN[k]:>8.3f}"
+            for c in block:
+                line += (f"  {c.Y1_kN[k]:>8.3f}{c.Q_e_kN[k]:>8.3f}{c.Q_i_kN[k]:>8.3f}"
+                         f"{c.Y_over_Q[k]:>7.3f}{c.position[k]:>8}    ")
+            out.write(line.rstrip() + "\n")
+    return out.getvalue()
+
+
+def csv_text(result: SweepResult) -> str:
+    """One row per coupling case and speed, full precision (repr of the floats)."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(CSV_COLUMNS)
+    for c in result.cases:
+        for k in range(c.speed_kmh.size):
+            w.writerow([c.number, c.label] + [repr(float(getattr(c, col)[k])) for col in CSV_COLUMNS[2:-1]]
+                       + [c.position[k]])
+    return buf.getvalue()
+
+
+def _cmd_sweep(args) -> int:
+    case = load_case(args.case)
+    result = sweep(case)
+    if args.csv == "-":
+        sys.stdout.write(csv_text(result))
+    else:
+        sys.stdout.write(table_text(result))
+        if args.csv:
+            write_atomic(args.csv, csv_text(result).encode("utf-8"))
+    if args.xlsx:
+        from .report import write_workbook
+        write_workbook(result, args.xlsx, case_file=args.case)
+    return 0
+
+
+def comparison_text(check) -> str:
+    """Table 4 beside the engine: per column paper, engine and difference; * marks a misprint
+    (compared with its corrected value), ! a cell out of tolerance."""
+    from .validation import CASE_COLUMNS
+    cells = {(c.column, c.speed_kmh): c for c in check.cells}
+    speeds = sorted({c.speed_kmh for c in check.cells})
+    heads = {"F_cn_kN": "F_cn [kN]", "F_v_kN": "F_v [kN]", "Y1_kN": "Y1 [kN]", "Q_e_kN": "Q_e [kN]",
+             "Q_i_kN": "Q_i [kN]", "Y_over_Q": "Y/Q [-]"}
+    blocks = [("lateral forces", ("F_cn_kN", "F_v_kN"))]
+    blocks += [(f"coupling case ({n})", tuple(f"c{n}_{c}" for c in CASE_COLUMNS)) for n in (1, 2, 3, 4)]
+    out = io.StringIO()
+    for title, cols in blocks:
+        cols = [c for c in cols if (c, speeds[0]) in cells] if speeds else []
+        if not cols:
+            continue
+        out.write(f"\nTable 4, {title}: paper / engine / difference\n")
+        out.write(f"{'V':>8}" + "".join(f"  {heads[c.split('_', 1)[1] if c[0] == 'c' and c[1].isdigit() else c]:>25}"
+                                        for c in cols) + "\n")
+        for v in speeds:
+            line = f"{v:>8.3f}" if v % 1 else f"{v:>8g}"
+            for col in cols:
+                c = cells.get((col, v))
+                mark = ("*" if c.misprint else " ") + ("!" if not c.ok else " ")
+                line += f"  {c.paper:>8.3f}{c.engine:>8.3f}{c.error:>+8.4f}{mark}"
+            out.write(line.rstrip() + "\n")
+    out.write("\n* misprint in the paper, compared with its corrected value "
+              "(data/table4_misprints.csv); ! out of tolerance (0.002 kN, 0.002 for Y/Q)\n")
+    for p in check.problems:
+        out.write(p + "\n")
+    out.write(check.summary() + "\n")
+    return out.getvalue()
+
+
+def _cmd_validate(args) -> int:
+    from .validation import compare_table4
+    check = compare_table4(sweep(paper_case()))
+    sys.stdout.write(comparison_text(check))
+    return 0 if check.ok else 1
+
+
+def main(argv=None) -> int:
+    parser = _Parser(prog="ykq-engine", description="Quasi-static curving: guiding force Y1 and "
+                     "Y/Q of a two-axle wagon with buffing/draw-gear moments.")
+    parser.add_argument("--version", action="version", version=f"ykq-engine {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    p = sub.add_parser("sweep", help="compute a case file and print a Table-4-style table")
+    p.add_argument("case", help="case file (TOML)")
+    p.add_argument("--csv", metavar="PATH", help="also write CSV (one row per case and speed); '-' for stdout only")
+    p.add_argument("--xlsx", metavar="PATH", help="also write the Excel report")
+    p.set_defaults(func=_cmd_sweep)
+    v = sub.add_parser("validate", help="compare the engine with the paper's Table 4")
+    v.set_defaults(func=_cmd_validate)
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except CaseError as exc:
+        for line in str(exc).splitlines():
+            sys.stderr.write(f"ykq-engine: {line}\n")
+        return 2
+    except (WriteError, ValueError) as exc:
+        sys.stderr.write(f"ykq-engine: {exc}\n")
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
