@@ -1,0 +1,132 @@
+"""Case files: exact round trip, and broken files refused with every bad field named."""
+
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+
+import ykq_engine
+from ykq_engine import CaseError, CouplingCase, Profile
+
+EXAMPLE = Path(__file__).parents[1] / "examples" / "paper_ks_r150.toml"
+
+
+def test_example_file_is_the_paper_case():
+    assert ykq_engine.load_case(EXAMPLE) == ykq_engine.paper_case()
+
+
+def test_round_trip_paper_case(tmp_path):
+    case = ykq_engine.paper_case()
+    path = ykq_engine.save_case(case, tmp_path / "c.toml")
+    assert ykq_engine.load_case(path) == case
+    assert ykq_engine.dumps_case(ykq_engine.load_case(path)) == path.read_text()
+
+
+def test_round_trip_edited_case(tmp_path):
+    prof = Profile("measured", (-40.0, -20.0, 0.0, 5.0, 9.0), (-1.7, -0.9, 0.0, 1.3, 4.1))
+    case = (ykq_engine.paper_case().set("track.radius_m", 187.3).set("track.cant_mm", 61.25)
+            .set("track.overwidening_mm", 17.5).set("method.a3_eta_zero", False)
+            .set_coupling(2, label='=HYPERLINK("x")', enabled=False, bg_m=0.1 + 0.2))
+    case = replace(case, contact=replace(case.contact, profile=prof),
+                   couplings=case.couplings + (CouplingCase("custom \u00e9\u00f6 \"q\"", True, "custom", 12.5, 33.3, 0.45),))
+    assert case.method.variant == "custom"
+    path = ykq_engine.save_case(case, tmp_path / "edited.toml")
+    back = ykq_engine.load_case(path)
+    assert back == case
+    assert back.couplings[2].bg_m == 0.1 + 0.2  # floats bit for bit
+
+
+def write(tmp_path, text):
+    p = tmp_path / "bad.toml"
+    p.write_text(text)
+    return p
+
+
+def problems_of(tmp_path, text):
+    with pytest.raises(CaseError) as exc:
+        ykq_engine.load_case(write(tmp_path, text))
+    return str(exc.value).splitlines()
+
+
+def test_negative_radius_message(tmp_path):
+    assert problems_of(tmp_path, "[track]\nradius_m = -150\n") == [
+        "track.radius_m = -150: must be between 100 and 350 m"]
+
+
+def test_every_problem_reported_at_once(tmp_path):
+    lines = problems_of(tmp_path, """
+name = "x"
+colour = "red"
+[wagon]
+tare_t = "heavy"
+pitch_m = nan
+wheel_radius_m = 1e300
+[track]
+radius_m = -150
+[method]
+variant = "paper"
+a1_lateral_lever_p_plus_half_pitch = false
+[[coupling]]
+label = "a"
+force_kN = -5
+bg_m = true
+""")
+    assert "colour: unknown key" in lines
+    assert "wagon.tare_t = 'heavy': must be a number" in lines
+    assert "wagon.pitch_m = nan: must be a finite number" in lines
+    assert "wagon.wheel_radius_m = 1e+300: must be between 0.2 and 0.7 m" in lines
+    assert "track.radius_m = -150: must be between 100 and 350 m" in lines
+    assert any(ln.startswith("method.a1_lateral_lever_p_plus_half_pitch = False: contradicts") for ln in lines)
+    assert "coupling[1].force_kN = -5: must be between 0 and 2000 kN" in lines
+    assert "coupling[1].bg_m = True: must be a number" in lines
+    assert len(lines) == 8
+
+
+def test_syntax_error_and_missing_file(tmp_path):
+    (line,) = problems_of(tmp_path, "[track\nradius_m = 1")
+    assert line.startswith(str(tmp_path / "bad.toml")) and "not valid TOML" in line
+    with pytest.raises(CaseError, match="no such file"):
+        ykq_engine.load_case(tmp_path / "nope.toml")
+
+
+def test_radius_above_table1(tmp_path):
+    (line,) = problems_of(tmp_path, "[track]\nradius_m = 500\n")
+    assert line.startswith("track.radius_m = 500: must be between 100 and 350 m (Table 1")
+    case = ykq_engine.load_case(write(tmp_path, "[track]\nradius_m = 500\noverwidening_mm = 0\n"))
+    r = ykq_engine.sweep(case)
+    assert r.derived.cant_mm == 150.0 and r.derived.overwidening_mm == 0.0
+
+
+def test_profile_problems(tmp_path):
+    lines = problems_of(tmp_path, "[contact.profile]\nname = 'm'\nlateral_mm = [-10, 0, 5]\ndelta_r_mm = [-1, 0, 1]\n")
+    assert lines == ["contact.profile.lateral_mm = '-10..5': must cover -30..5 mm (flange contact at the "
+                     "interior and exterior rail)"]
+    lines = problems_of(tmp_path, "[contact.profile]\nname = 'm'\nlateral_mm = [-40, 0, 0, 5]\ndelta_r_mm = [-1, 0, 0, 1]\n")
+    assert lines == ["contact.profile.lateral_mm = [-40.0, 0.0, 0.0, 5.0]: must be strictly increasing"]
+    lines = problems_of(tmp_path, "[contact.profile]\nname = 'own'\n")
+    assert lines[0].startswith("contact.profile.name = 'own': only the bundled 'S78'")
+
+
+def test_variant_and_switches(tmp_path):
+    case = ykq_engine.load_case(write(tmp_path, "[method]\nvariant = 'custom'\na1_lateral_lever_p_plus_half_pitch = true\n"))
+    assert case.method.a1_lateral_lever_p_plus_half_pitch and not case.method.a2_wind_always_exterior
+    assert ykq_engine.load_case(write(tmp_path, "[method]\nvariant = 'paper'\n")).method == ykq_engine.Method.paper()
+    assert ykq_engine.load_case(write(tmp_path, "name = 'n'\n")).method.variant == "consistent"
+    assert problems_of(tmp_path, "[method]\nvariant = 'magic'\n") == [
+        "method.variant = 'magic': must be 'paper', 'consistent' or 'custom'"]
+
+
+def test_save_refuses_invalid_case_and_keeps_old_file(tmp_path):
+    path = ykq_engine.save_case(ykq_engine.paper_case(), tmp_path / "c.toml")
+    before = path.read_bytes()
+    with pytest.raises(CaseError, match="track.radius_m = 50"):
+        ykq_engine.save_case(ykq_engine.paper_case().set("track.radius_m", 50.0), path)
+    assert path.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["c.toml"]
+
+
+def test_cross_field_checks():
+    probs = ykq_engine.validate(ykq_engine.paper_case().set("wagon.axle_mass_t", 4.0).set("wagon.tare_t", 7.0))
+    assert probs[0][0] == "wagon.axle_mass_t" and "less than the tare" in probs[0][2]
+    probs = ykq_engine.validate(ykq_engine.paper_case().set("speed.first_kmh", 50.0))
+    assert probs == [("speed.first_kmh", 50.0, "must not exceed V_max = 42.186 km/h")]

@@ -1,0 +1,70 @@
+"""The ykq-engine command line: output, CSV columns and exit codes."""
+
+import csv
+import io
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+import ykq_engine
+
+EXAMPLE = Path(__file__).parents[1] / "examples" / "paper_ks_r150.toml"
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "ykq_engine.cli", *map(str, args)],
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_validate_passes_on_the_paper_case():
+    p = run("validate")
+    assert p.returncode == 0, p.stderr
+    assert "Table 4 PASS" in p.stdout.splitlines()[-1]
+    assert "Table 4, coupling case (4): paper / engine / difference" in p.stdout
+    row28 = next(ln for ln in p.stdout.splitlines() if ln.split()[:1] == ["28"] and "*" in ln)
+    assert row28.split()[1:3] == ["1.091", "1.091"]
+
+
+def test_sweep_table_and_csv(tmp_path):
+    out = tmp_path / "r.csv"
+    p = run("sweep", EXAMPLE, "--csv", out)
+    assert p.returncode == 0, p.stderr
+    assert "(4) maximum initial screw tightening" in p.stdout
+    assert "42.186" in p.stdout
+    rows = list(csv.DictReader(out.open()))
+    assert list(rows[0]) == ["case", "label", "speed_kmh", "F_cn_kN", "F_v_kN", "Q_e_kN", "Q_i_kN",
+                             "Y1_kN", "Y_over_Q", "position"]
+    assert len(rows) == 4 * 22
+    assert [r["case"] for r in rows[::22]] == ["1", "2", "3", "4"]
+    res = ykq_engine.sweep(ykq_engine.paper_case())
+    for n, c in enumerate(res.cases):
+        y1 = np.array([float(r["Y1_kN"]) for r in rows[22 * n:22 * (n + 1)]])
+        np.testing.assert_array_equal(y1, c.Y1_kN)  # full precision
+    stdout_csv = run("sweep", EXAMPLE, "--csv", "-")
+    assert stdout_csv.stdout == out.read_text()
+
+
+def test_bad_input_exit_2_one_line_per_problem(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[track]\nradius_m = -150\nfoo = 1\n")
+    p = run("sweep", bad)
+    assert p.returncode == 2
+    assert p.stderr.splitlines() == ["ykq-engine: track.foo: unknown key",
+                                     "ykq-engine: track.radius_m = -150: must be between 100 and 350 m"]
+    assert "Traceback" not in p.stderr
+    p = run("sweep", tmp_path / "missing.toml")
+    assert p.returncode == 2 and "no such file" in p.stderr and "Traceback" not in p.stderr
+    p = run("sweep", EXAMPLE, "--csv", tmp_path / "no" / "dir" / "x.csv")
+    assert p.returncode == 2 and "does not exist" in p.stderr and "Traceback" not in p.stderr
+    p = run("frobnicate")
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+
+
+def test_table_text_layout():
+    from ykq_engine.cli import table_text
+    text = table_text(ykq_engine.sweep(ykq_engine.paper_case()))
+    first = next(ln for ln in text.splitlines() if ln.split()[:1] == ["2"])
+    assert first.split() == ["2", "-4.647", "-1.042", "4.720", "39.624", "46.376", "0.102", "secant",
+                             "9.417", "39.624", "46.376", "0.203", "secant"]

@@ -1,0 +1,61 @@
+"""The equilibrium in the secant position against its closed form (docs/method.md)."""
+
+import numpy as np
+import pytest
+
+import ykq_engine
+from ykq_engine import equilibrium, forces
+from ykq_engine.sweep import loads, model
+from ykq_engine.derived import derive, speeds_kmh
+
+
+def solved(case):
+    d = derive(case)
+    v = speeds_kmh(case)
+    f_cn = forces.uncompensated_centrifugal_kN(v, case.track.radius_m, d.cant_mm / 1000,
+                                                         case.track.half_gauge_m, d.suspended_mass_t,
+                                                         case.wagon.flexibility)
+    _, f_v_eq, dq, q_e, q_i = loads(case, d, f_cn)
+    m_tlc = np.array([c.moment_kNm for c in case.couplings])[:, None]
+    eq = equilibrium.solve(model(case), f_cn + f_v_eq, m_tlc, q_e, q_i,
+                           dq / d.wheel_load_kN * case.track.half_gauge_m)
+    return eq, f_cn + f_v_eq, m_tlc
+
+
+@pytest.mark.parametrize("variant,dy_df", [("paper", -1.5), ("consistent", -0.5)])
+def test_secant_closed_form(variant, dy_df):
+    """Both axles in flange contact: Y1 = dY/dF F - (M_x - M_TLC)/a with dY/dF = -0.5 for the
+    printed equations and -1.5 with the paper program's lever p + a/2 (A1)."""
+    case = ykq_engine.paper_case().set("method.variant", variant)
+    eq, f, m_tlc = solved(case)
+    assert np.all(eq.position == equilibrium.SECANT)
+    mx = eq.axle1.moment_x_kNm + eq.axle2.moment_x_kNm
+    np.testing.assert_allclose(eq.Y1_kN, dy_df * f - (mx - m_tlc) / 9.0, rtol=0, atol=1e-10)
+
+
+@pytest.mark.parametrize("variant", ["paper", "consistent"])
+def test_force_and_moment_balance(variant):
+    case = ykq_engine.paper_case().set("method.variant", variant)
+    eq, f, m_tlc = solved(case)
+    p, a = eq.polar_distance_m, 9.0
+    lever = p + a / 2 if variant == "paper" else p - a / 2
+    ty1, ty2 = eq.axle1.t_y_kN, eq.axle2.t_y_kN
+    np.testing.assert_allclose(eq.P1_kN + eq.P2_kN + ty1 + ty2 + f, 0.0, atol=1e-10)
+    moment = (eq.P1_kN * p + eq.P2_kN * (p - a) + ty1 * p + ty2 * (p - a) + f * lever
+              + eq.axle1.moment_x_kNm + eq.axle2.moment_x_kNm - m_tlc)
+    np.testing.assert_allclose(moment, 0.0, atol=1e-9)
+    # secant: axle 1 pushed inwards by the exterior rail, axle 2 outwards by the interior rail
+    assert np.all(eq.P1_kN < 0) and np.all(eq.P2_kN > 0)
+
+
+def test_coupling_offsets_are_the_moment_over_the_pitch():
+    r = ykq_engine.sweep(ykq_engine.paper_case())
+    base = r.by_number(1).Y1_kN
+    for c in r.cases[1:]:
+        np.testing.assert_allclose(c.Y1_kN - base, c.coupling.bg_m * c.coupling.force_kN / 9.0, atol=1e-10)
+
+
+def test_derailment_quotient_rule():
+    y1 = np.array([-2.0, 0.0, 3.0])
+    np.testing.assert_array_equal(equilibrium.derailment_quotient(y1, np.full(3, 40.0), np.full(3, 50.0)),
+                                  [0.05, 0.0, 0.06])
