@@ -62,16 +62,27 @@ def profile_constant(m, n, shear_modulus_kN_m2, poisson_ratio, curvature_sum):
     return m * n * (3.0 * np.sqrt(shear_modulus_kN_m2) * (1.0 - poisson_ratio) / (2.0 * curvature_sum)) ** (2.0 / 3.0)
 
 
-def reduced_creep_coefficient(wheel_load_kN, wheel_radius_m, rail_head_radius_m,
-                              shear_modulus_kN_m2, poisson_ratio):
-    """chi = G (ab)/N (c11 + c22)/2 with G (ab) = K N^(2/3), eqs. (9)-(14). Vectorised."""
+def creep_coefficient_factor(wheel_radius_m, rail_head_radius_m, shear_modulus_kN_m2, poisson_ratio):
+    """K (c11 + c22)/2 [kN^(1/3)], the part of chi that depends on the radii only:
+    chi = factor * N^(2/3) / N. Eqs. (9)-(13), Tables 2 and 3."""
     beta = hertz_angle_deg(wheel_radius_m, rail_head_radius_m)
     m, n = hertz_mn(beta)
     c11, c22 = kalker_c11_c22(ellipse_ratio(m, n))
     k = profile_constant(m, n, shear_modulus_kN_m2, poisson_ratio,
                          curvature_sum_per_m(wheel_radius_m, rail_head_radius_m))
-    g_ab = k * np.asarray(wheel_load_kN, dtype=float) ** (2.0 / 3.0)  # G (a b) = K N^(2/3)
-    return g_ab / wheel_load_kN * (c11 + c22) / 2.0  # eq. (14)
+    return k * (c11 + c22) / 2.0
+
+
+def reduced_creep_coefficient(wheel_load_kN, wheel_radius_m, rail_head_radius_m,
+                              shear_modulus_kN_m2, poisson_ratio):
+    """chi = G (ab)/N (c11 + c22)/2 with G (ab) = K N^(2/3), eqs. (9)-(14). Vectorised."""
+    factor = creep_coefficient_factor(wheel_radius_m, rail_head_radius_m, shear_modulus_kN_m2, poisson_ratio)
+    return factor * load_exponent(wheel_load_kN)  # eq. (14)
+
+
+def load_exponent(wheel_load_kN):
+    """N^(2/3) / N = N^(-1/3): G (ab)/N with G (ab) = K N^(2/3), eqs. (13)-(14)."""
+    return np.asarray(wheel_load_kN, dtype=float) ** (-1.0 / 3.0)
 
 
 def friction_coefficient(wheel_load_kN, coefficients=(0.35, -0.02425, 0.001)):

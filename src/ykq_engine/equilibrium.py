@@ -22,7 +22,7 @@ Free position: P2 = 0, unknown p (bisection); secant: p = p_s; rope: p = p_c.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
@@ -105,8 +105,9 @@ def axle_state(m: Model, p_axle_m, y_c_mm, n_e_kN, n_i_kN, eta_m) -> AxleState:
     nu_y = creep.lateral_creepage(p_axle_m, radius)  # eq. (8)
     forces = []
     for nu_x, n, dr in ((nu_ex, n_e_kN, dr_e), (nu_ix, n_i_kN, dr_i)):
-        chi = contact.reduced_creep_coefficient(n, r + dr, m.rail_head_radius_m,
-                                                m.shear_modulus_kN_m2, m.poisson_ratio)  # (9)-(14)
+        # eqs. (9)-(14); the radius-dependent factor is computed on the (small) shape of dr
+        chi = contact.creep_coefficient_factor(r + dr, m.rail_head_radius_m, m.shear_modulus_kN_m2,
+                                               m.poisson_ratio) * contact.load_exponent(n)
         mu = contact.friction_coefficient(n, m.friction)  # eq. (15)
         tau_x, tau_y = creep.saturated_coefficients(chi, mu, nu_x, nu_y)  # eqs. (16)-(17)
         forces.append(creep.creep_forces_kN(tau_x, tau_y, n))  # eq. (18)
@@ -159,9 +160,9 @@ class _Evaluator:
                   + ax1.moment_x_kNm + ax2.moment_x_kNm - self.m_tlc)
         return big_a, big_b
 
-    def free_residual(self, p):
+    def free_residual(self, p, states=None):
         """g(p) = A p - B: zero when the free position (P2 = 0) is in equilibrium."""
-        big_a, big_b = self.linear_terms(p, *self.states(p))
+        big_a, big_b = self.linear_terms(p, *(states or self.states(p)))
         return big_a * p - big_b
 
 
@@ -176,33 +177,48 @@ def solve(m: Model, f_kN, m_tlc_kNm, n_e_kN, n_i_kN, eta_m) -> Equilibrium:
     shape = np.broadcast_shapes(np.shape(f_kN), np.shape(m_tlc_kNm), np.shape(n_e_kN),
                                 np.shape(m.radius_m))
     ev = _Evaluator(m, f_kN, m_tlc_kNm, n_e_kN, n_i_kN, eta_m)
-    p_c = np.broadcast_to(m.p_rope_m, shape).astype(float)
-    p_s = np.broadcast_to(m.p_secant_m, shape).astype(float)
-    g_c = np.broadcast_to(ev.free_residual(p_c), shape)
-    g_s = np.broadcast_to(ev.free_residual(p_s), shape)
+    # the axle states at p_c and p_s keep the (small) shape of the geometry where they can
+    at_c, at_s = ev.states(m.p_rope_m), ev.states(m.p_secant_m)
+    g_c = np.broadcast_to(ev.free_residual(m.p_rope_m, at_c), shape)
+    g_s = np.broadcast_to(ev.free_residual(m.p_secant_m, at_s), shape)
     position = np.where(g_s > 0.0, SECANT, np.where(g_c < 0.0, ROPE, FREE))
-    p = np.where(position == SECANT, p_s, p_c)
+    secant = position == SECANT
+    p = np.where(secant, np.broadcast_to(m.p_secant_m, shape), np.broadcast_to(m.p_rope_m, shape))
+    ax1, ax2 = (_select(secant, s_, c_, shape) for s_, c_ in zip(at_s, at_c))
     free = position == FREE
     if np.any(free):
         sub = ev.subset(shape, free)
-        lo, hi = p_c[free], p_s[free]
+        lo, hi = p[free], np.broadcast_to(m.p_secant_m, shape)[free]
         width = float(np.max(hi - lo))
         n_iter = max(1, int(np.ceil(np.log2(max(width, BISECTION_TOL_M) / BISECTION_TOL_M))))
         for _ in range(n_iter):
             mid = 0.5 * (lo + hi)
-            g_mid = sub.free_residual(mid)
-            right = g_mid > 0.0  # root beyond mid
+            right = sub.free_residual(mid) > 0.0  # root beyond mid
             lo = np.where(right, mid, lo)
             hi = np.where(right, hi, mid)
-        p = p.copy()
         p[free] = 0.5 * (lo + hi)
-    ax1, ax2 = ev.states(p)
+        f1, f2 = sub.states(p[free])
+        ax1, ax2 = _scatter(ax1, free, f1), _scatter(ax2, free, f2)
     big_a, big_b = ev.linear_terms(p, ax1, ax2)
     a = m.pitch_m
     p2 = np.where(free, 0.0, (big_a * p - big_b) / a)
     p1 = big_a - p2
     y1 = p1 + ax1.t_y_kN
     return Equilibrium(p, position, p1, p2, y1, ax1, ax2)
+
+
+def _select(mask, a: AxleState, b: AxleState, shape) -> AxleState:
+    """Field by field: ``a`` where mask, else ``b`` (full-shape copies)."""
+    return AxleState(*(np.where(mask, np.broadcast_to(getattr(a, f.name), shape),
+                                np.broadcast_to(getattr(b, f.name), shape))
+                       for f in fields(AxleState)))
+
+
+def _scatter(full: AxleState, mask, part: AxleState) -> AxleState:
+    """``full`` with the points of ``mask`` replaced by ``part`` (in place on full's arrays)."""
+    for f in fields(AxleState):
+        getattr(full, f.name)[mask] = getattr(part, f.name)
+    return full
 
 
 def derailment_quotient(y1_kN, q_e_kN, q_i_kN):

@@ -1,0 +1,58 @@
+"""Benchmark of the engine: prints the median time of
+* the paper sweep (4 coupling cases x 22 speeds), goal under 5 ms;
+* a 100 000-point radius-and-speed sweep (400 radii 100-350 m x 250 speeds 0-60 km/h, every
+  point for the 4 coupling cases), goal under 1 s;
+on one core (thread pools limited to 1 before numpy loads).
+
+    python benchmarks/bench_sweep.py [--repeat N]
+"""
+
+import os
+
+for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[var] = "1"
+
+import argparse  # noqa: E402
+import statistics  # noqa: E402
+import time  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+import ykq_engine  # noqa: E402
+
+
+def median_time(fn, repeat):
+    fn()  # warm-up (caches, imports)
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeat", type=int, default=50)
+    args = ap.parse_args()
+    try:
+        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})  # one core
+    except (AttributeError, OSError):
+        pass
+    for variant in ("paper", "consistent"):
+        case = ykq_engine.paper_case().set("method.variant", variant)
+        t = median_time(lambda: ykq_engine.sweep(case), args.repeat)
+        print(f"paper sweep, {variant:<10} 4 cases x 22 speeds: median {t * 1e3:7.2f} ms  (goal < 5 ms)")
+    radii = np.linspace(100.0, 350.0, 400)
+    speeds = np.linspace(0.0, 60.0, 250)
+    for variant in ("paper", "consistent"):
+        case = ykq_engine.paper_case().set("method.variant", variant)
+        grid = ykq_engine.sweep_grid(case, radii, speeds)
+        n_free = int(np.count_nonzero(grid.position == 0))
+        t = median_time(lambda: ykq_engine.sweep_grid(case, radii, speeds), max(3, args.repeat // 10))
+        print(f"radius x speed grid, {variant:<10} {radii.size * speeds.size} points x 4 cases "
+              f"({n_free} free-position solves): median {t:6.3f} s  (goal < 1 s)")
+
+
+if __name__ == "__main__":
+    main()

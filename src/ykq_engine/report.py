@@ -1,0 +1,494 @@
+"""Excel report of a sweep: the paper's Table 4 layout, the inputs and two native charts.
+
+One function for the CLI (``ykq-engine sweep CASE.toml --xlsx OUT.xlsx``) and the GUI
+(File -> Export Excel)::
+
+    from ykq_engine.report import write_workbook
+    write_workbook(result, "out.xlsx", case_file="my.toml")
+
+Sheets
+------
+``Results``  row 1: the case name; rows 2-3: the header of Table 4 (V, note, F_cn, F_v merged
+             over both rows, then per coupling case a merged row-2 header "(n) label" over
+             the five columns Y1, Q_e, Q_i, Y/Q, position of row 3); data from row 4, one row
+             per speed. Column A holds V (always a number); column B says "= V_max" on the
+             V_max row. Panes are frozen at C4.
+``Inputs``   report information (ykq version, date, case file), every input (key, value,
+             unit, meaning, equation), the coupling cases, the method switches, the derived
+             values and the profile points.
+``Charts``   Y1 against V and Y/Q against V, native scatter charts referring to ``Results``.
+
+Text that came from the user (case name, labels, file names, profile name) is always a text
+cell, also when it starts with = + - @ (never a formula). The file is written atomically
+(``atomic.write_atomic``): an existing workbook stays intact until the new one is complete;
+failures raise ``atomic.WriteError`` naming the file.
+
+Pure numerics and openpyxl: no Qt.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import math
+from pathlib import Path
+
+import numpy as np
+from openpyxl import Workbook
+from openpyxl.cell.cell import ILLEGAL_CHARACTERS_RE
+from openpyxl.chart import Reference, ScatterChart, Series
+from openpyxl.styles import Alignment, Border, Font, PatternFill, Side
+from openpyxl.utils import get_column_letter
+from openpyxl.worksheet.pagebreak import Break
+
+from . import __version__
+from .atomic import write_atomic
+from .case import FIELDS
+
+__all__ = [
+    "RESULTS_SHEET", "INPUTS_SHEET", "CHARTS_SHEET", "TITLE_ROW", "CASE_HEADER_ROW",
+    "COLUMN_HEADER_ROW", "FIRST_DATA_ROW", "V_COLUMN", "NOTE_COLUMN", "F_CN_COLUMN",
+    "F_V_COLUMN", "FIRST_BLOCK_COLUMN", "BLOCK_COLUMNS", "NUMBER_FORMAT", "VMAX_NOTE",
+    "case_header", "block_column", "build_workbook", "write_workbook",
+]
+
+RESULTS_SHEET = "Results"
+INPUTS_SHEET = "Inputs"
+CHARTS_SHEET = "Charts"
+
+TITLE_ROW = 1          # the case name
+CASE_HEADER_ROW = 2    # merged "(n) label" over each block
+COLUMN_HEADER_ROW = 3  # Y1 [kN], Q_e [kN], ...
+FIRST_DATA_ROW = 4
+
+V_COLUMN = 1           # A
+NOTE_COLUMN = 2        # B: "= V_max"
+F_CN_COLUMN = 3        # C
+F_V_COLUMN = 4         # D
+FIRST_BLOCK_COLUMN = 5  # E: first coupling case
+
+#: per coupling case: (attribute of CaseResult, header, kind)
+BLOCK_COLUMNS = (
+    ("Y1_kN", "Y1 [kN]", "number"),
+    ("Q_e_kN", "Q_e [kN]", "number"),
+    ("Q_i_kN", "Q_i [kN]", "number"),
+    ("Y_over_Q", "Y/Q [-]", "number"),
+    ("position", "position", "text"),
+)
+
+NUMBER_FORMAT = "0.000"
+CASES_PER_PAGE = 2  # printed Results: two coupling cases per page, as Table 4
+VMAX_NOTE = "= V_max"
+
+_FORMULA_START = ("=", "+", "-", "@")
+_BOLD = Font(bold=True)
+_HEADER_FILL = PatternFill("solid", fgColor="DDE6F0")
+_THIN = Side(style="thin", color="808080")
+_BOX = Border(left=_THIN, right=_THIN, top=_THIN, bottom=_THIN)
+_CENTER_WRAP = Alignment(horizontal="center", vertical="center", wrap_text=True)
+_TOP_WRAP = Alignment(vertical="top", wrap_text=True)
+
+
+# ---------------------------------------------------------------------------------------------
+# cells
+
+def _text(ws, row: int, column: int, value, **style):
+    """Write ``value`` as a text cell: never a formula, whatever it starts with.
+
+    openpyxl turns a str starting with "=" into a formula; forcing ``data_type = "s"`` makes it
+    write an inline string with the exact text. ``quotePrefix`` also keeps Excel from turning
+    it into a formula when the user edits the cell. Characters XML cannot hold (control
+    characters) are replaced by U+FFFD, the only change ever made to the text."""
+    text = "" if value is None else str(value)
+    text = ILLEGAL_CHARACTERS_RE.sub("\ufffd", text)
+    cell = ws.cell(row=row, column=column)
+    cell.value = text
+    cell.data_type = "s"
+    if text.startswith(_FORMULA_START):
+        cell.quotePrefix = True
+    _style(cell, **style)
+    return cell
+
+
+def _number(ws, row: int, column: int, value, number_format: str | None = NUMBER_FORMAT, **style):
+    """Write a number at full precision (numpy scalars become Python floats). A non-finite
+    value, which Excel cannot store, becomes the text "n/a"."""
+    cell = ws.cell(row=row, column=column)
+    if isinstance(value, (bool, np.bool_)):
+        cell.value = bool(value)
+    else:
+        x = float(value)
+        if math.isfinite(x):
+            cell.value = x
+            if number_format:
+                cell.number_format = number_format
+        else:
+            cell.value = "n/a"
+            cell.data_type = "s"
+    _style(cell, **style)
+    return cell
+
+
+def _value(ws, row: int, column: int, value, **style):
+    """A number, a boolean or a text (the text always as text)."""
+    if value is None or isinstance(value, str):
+        return _text(ws, row, column, value, **style)
+    if isinstance(value, (bool, np.bool_)):
+        cell = ws.cell(row=row, column=column, value=bool(value))
+        _style(cell, **style)
+        return cell
+    return _number(ws, row, column, value, number_format=None, **style)
+
+
+def _style(cell, font=None, fill=None, border=None, alignment=None):
+    if font is not None:
+        cell.font = font
+    if fill is not None:
+        cell.fill = fill
+    if border is not None:
+        cell.border = border
+    if alignment is not None:
+        cell.alignment = alignment
+
+
+def _header_text(text) -> str:
+    """User text for a print header/footer: '&' starts a code there, '&&' is a literal '&'."""
+    return ILLEGAL_CHARACTERS_RE.sub("\ufffd", str(text)).replace("&", "&&")[:200]
+
+
+def _page_header(ws, case_name: str, footer: str):
+    """The printed page header names the case and the sheet, the footer the program, the
+    date and the page."""
+    ws.oddHeader.left.text = _header_text(case_name)
+    ws.oddHeader.right.text = "&A"
+    ws.oddFooter.left.text = _header_text(footer)
+    ws.oddFooter.right.text = "page &P"
+
+
+def _print_setup(ws, title_rows: str | None = None, orientation: str = "landscape",
+                 pages_down: int = 0, fit_width: bool = True):
+    """A4; ``fit_width``: scaled to the page width, ``pages_down`` pages down (0: as many as
+    needed)."""
+    ws.page_setup.orientation = orientation
+    ws.page_setup.paperSize = ws.PAPERSIZE_A4
+    if fit_width:
+        ws.page_setup.fitToWidth = 1
+        ws.page_setup.fitToHeight = pages_down
+        ws.sheet_properties.pageSetUpPr.fitToPage = True
+    ws.page_margins.left = ws.page_margins.right = 0.5
+    ws.page_margins.top = ws.page_margins.bottom = 0.8
+    ws.page_margins.header = ws.page_margins.footer = 0.3
+    ws.print_options.horizontalCentered = True
+    if title_rows:
+        ws.print_title_rows = title_rows
+
+
+# ---------------------------------------------------------------------------------------------
+# Results
+
+def case_header(case_result) -> str:
+    """The merged header of a coupling case, as the paper names it: "(2) no initial screw
+    tightening"."""
+    return f"({case_result.number}) {case_result.label}"
+
+
+def block_column(index: int, attribute: str) -> int:
+    """1-based column of ``attribute`` (e.g. "Y1_kN") of the ``index``-th (0-based) case block
+    on the Results sheet."""
+    names = [a for a, _, _ in BLOCK_COLUMNS]
+    return FIRST_BLOCK_COLUMN + index * len(BLOCK_COLUMNS) + names.index(attribute)
+
+
+def _vmax_rows(result) -> set[int]:
+    """Indexes of the speeds that are V_max (the last one when the grid includes it)."""
+    v = np.asarray(result.speed_kmh, dtype=float)
+    vmax = float(result.derived.vmax_kmh)
+    return {i for i, x in enumerate(v) if abs(float(x) - vmax) <= 1e-9 * max(1.0, abs(vmax))}
+
+
+def _results_sheet(ws, result):
+    cases = list(result.cases)
+    v = np.asarray(result.speed_kmh, dtype=float)
+    n = v.size
+    _text(ws, TITLE_ROW, 1, result.case.name, font=Font(bold=True, size=12))
+    ws.row_dimensions[TITLE_ROW].height = 20
+
+    head = dict(font=_BOLD, fill=_HEADER_FILL, border=_BOX, alignment=_CENTER_WRAP)
+    fixed = ((V_COLUMN, "V [km/h]"), (NOTE_COLUMN, "note"), (F_CN_COLUMN, "F_cn [kN]"),
+             (F_V_COLUMN, "F_v [kN]"))
+    for col, text in fixed:
+        _text(ws, CASE_HEADER_ROW, col, text, **head)
+        _style(ws.cell(row=COLUMN_HEADER_ROW, column=col), fill=_HEADER_FILL, border=_BOX)
+        ws.merge_cells(start_row=CASE_HEADER_ROW, start_column=col,
+                       end_row=COLUMN_HEADER_ROW, end_column=col)
+
+    width = len(BLOCK_COLUMNS)
+    for k, cr in enumerate(cases):
+        first = FIRST_BLOCK_COLUMN + k * width
+        _text(ws, CASE_HEADER_ROW, first, case_header(cr), **head)
+        for j in range(1, width):
+            _style(ws.cell(row=CASE_HEADER_ROW, column=first + j), fill=_HEADER_FILL, border=_BOX)
+        ws.merge_cells(start_row=CASE_HEADER_ROW, start_column=first,
+                       end_row=CASE_HEADER_ROW, end_column=first + width - 1)
+        for j, (_, text, _) in enumerate(BLOCK_COLUMNS):
+            _text(ws, COLUMN_HEADER_ROW, first + j, text, **head)
+
+    vmax_rows = _vmax_rows(result)
+    first_cr = cases[0] if cases else None
+    for i in range(n):
+        r = FIRST_DATA_ROW + i
+        _number(ws, r, V_COLUMN, v[i], border=_BOX)
+        note = ws.cell(row=r, column=NOTE_COLUMN)
+        _style(note, border=_BOX)
+        if i in vmax_rows:
+            _text(ws, r, NOTE_COLUMN, VMAX_NOTE, font=_BOLD)
+            ws.cell(row=r, column=V_COLUMN).font = _BOLD
+        if first_cr is not None:
+            _number(ws, r, F_CN_COLUMN, first_cr.F_cn_kN[i], border=_BOX)
+            _number(ws, r, F_V_COLUMN, first_cr.F_v_kN[i], border=_BOX)
+        for k, cr in enumerate(cases):
+            for j, (attr, _, kind) in enumerate(BLOCK_COLUMNS):
+                col = FIRST_BLOCK_COLUMN + k * width + j
+                x = getattr(cr, attr)[i]
+                if kind == "text":
+                    _text(ws, r, col, x, border=_BOX, alignment=Alignment(horizontal="center"))
+                else:
+                    _number(ws, r, col, x, border=_BOX)
+    if not cases:
+        _text(ws, FIRST_DATA_ROW + n + 1, 1, "no coupling case is enabled: nothing was computed")
+
+    # widths (in characters) and the header height: the case headers wrap
+    widths = {V_COLUMN: 9, NOTE_COLUMN: 8, F_CN_COLUMN: 9.5, F_V_COLUMN: 9}
+    block_widths = (8.5, 8.5, 8.5, 7.5, 7.5)
+    for k in range(len(cases)):
+        for j, w in enumerate(block_widths):
+            widths[FIRST_BLOCK_COLUMN + k * width + j] = w
+    for col, w in widths.items():
+        ws.column_dimensions[get_column_letter(col)].width = w
+    block_chars = sum(block_widths) * 1.1
+    lines = max([1] + [math.ceil(len(case_header(cr)) / block_chars) for cr in cases])
+    ws.row_dimensions[CASE_HEADER_ROW].height = lines * 15 + 4
+    ws.row_dimensions[COLUMN_HEADER_ROW].height = 17
+
+    ws.freeze_panes = ws.cell(row=FIRST_DATA_ROW, column=F_CN_COLUMN).coordinate  # C4
+    # printed as the paper prints Table 4: V, F_cn, F_v and two cases per landscape page, the
+    # columns V...F_v and the header rows repeated on every page
+    _print_setup(ws, f"{CASE_HEADER_ROW}:{COLUMN_HEADER_ROW}", fit_width=False)
+    ws.print_title_cols = f"A:{get_column_letter(F_V_COLUMN)}"
+    ws.page_setup.scale = 80
+    last_col = max(F_V_COLUMN, FIRST_BLOCK_COLUMN + len(cases) * width - 1)
+    ws.print_area = f"A{CASE_HEADER_ROW}:{get_column_letter(last_col)}{max(COLUMN_HEADER_ROW, FIRST_DATA_ROW + n - 1)}"
+    for k in range(CASES_PER_PAGE, len(cases), CASES_PER_PAGE):
+        ws.col_breaks.append(Break(id=FIRST_BLOCK_COLUMN - 1 + k * width))
+
+
+# ---------------------------------------------------------------------------------------------
+# Inputs
+
+_SECTION_TITLES = {
+    "wagon": "Wagon",
+    "track": "Track",
+    "contact": "Wheel-rail contact",
+    "speed": "Speed grid",
+    "method": "Method",
+}
+
+_OPTIONAL_TEXT = {
+    "track.cant_mm": "from eq. (1)",
+    "track.overwidening_mm": "from Table 1",
+}
+
+
+def _lines(text, width_chars) -> int:
+    """Estimated wrapped lines of ``text`` in a column ``width_chars`` wide."""
+    return max(1, math.ceil(len(str(text)) / (width_chars * 1.15)))
+
+
+def _inputs_sheet(ws, result, case_file, now):
+    case = result.case
+    cols = ("key", "value", "unit", "meaning", "equation")
+    widths = (42, 34, 8, 72, 24)
+    for j, w in enumerate(widths, 1):
+        ws.column_dimensions[get_column_letter(j)].width = w
+    head = dict(font=_BOLD, fill=_HEADER_FILL, border=_BOX)
+    row = 1
+
+    def section(title):
+        nonlocal row
+        row += 1 if row > 1 else 0
+        _text(ws, row, 1, title, font=Font(bold=True, size=12))
+        row += 1
+
+    def header(names=cols):
+        nonlocal row
+        for j, name in enumerate(names, 1):
+            _text(ws, row, j, name, **head)
+        row += 1
+
+    def line(key, value, unit="", meaning="", equation=""):
+        nonlocal row
+        _text(ws, row, 1, key, border=_BOX, alignment=_TOP_WRAP)
+        cell = _value(ws, row, 2, value, border=_BOX)
+        cell.alignment = Alignment(horizontal="left", vertical="top", wrap_text=True)
+        _text(ws, row, 3, unit, border=_BOX, alignment=_TOP_WRAP)
+        _text(ws, row, 4, meaning, border=_BOX, alignment=_TOP_WRAP)
+        _text(ws, row, 5, equation, border=_BOX, alignment=_TOP_WRAP)
+        lines = max(_lines(meaning, widths[3]), _lines(value, widths[1]) if isinstance(value, str) else 1)
+        if lines > 1:  # LibreOffice does not grow the rows of an xlsx by itself
+            ws.row_dimensions[row].height = 15 * lines + 1
+        row += 1
+
+    section("Report")
+    header(("item", "value"))
+    line("program", f"ykq {__version__}")
+    line("date", now.isoformat(timespec="seconds"))
+    if case_file is None:
+        line("case file", "(unsaved case)")
+    else:
+        p = Path(case_file)
+        line("case file", p.name)
+        full = str(p.resolve())
+        if full != p.name:
+            line("case file path", full)
+    line("case name", case.name)
+
+    for sec in ("wagon", "track", "contact", "speed"):
+        section(_SECTION_TITLES[sec])
+        header()
+        for key, spec in FIELDS.items():
+            if not key.startswith(sec + "."):
+                continue
+            value = case.get(key)
+            if value is None and key in _OPTIONAL_TEXT:
+                value = _OPTIONAL_TEXT[key]
+            line(key, value, spec.unit, spec.meaning, spec.equation)
+        if sec == "contact":
+            prof = case.contact.profile
+            line("contact.profile.name", prof.name, "", "wheel profile by points (S78: bundled table)",
+                 "eqs. (11)-(12)")
+            line("contact.profile.points", len(prof.lateral_mm), "",
+                 "number of profile points (listed at the end of this sheet)")
+
+    section("Coupling cases")
+    header()
+    for i, c in enumerate(case.couplings, 1):
+        for name in ("label", "enabled", "preset", "compression_mm", "force_kN", "bg_m"):
+            spec = FIELDS[f"coupling.{name}"]
+            line(f"coupling[{i}].{name}", getattr(c, name), spec.unit, spec.meaning, spec.equation)
+        line(f"coupling[{i}].M_TLC", c.moment_kNm, "kNm", "buffing/draw-gear moment BG F_TLC (derived)",
+             "eq. (19)")
+
+    section(_SECTION_TITLES["method"])
+    header()
+    spec = FIELDS["method.variant"]
+    line("method.variant", case.method.variant, spec.unit, spec.meaning, spec.equation)
+    for name, on in case.method.switches.items():
+        spec = FIELDS[f"method.{name}"]
+        line(f"method.{name}", bool(on), spec.unit, spec.meaning, spec.equation)
+
+    section("Derived values")
+    header(("symbol", "value", "unit", "meaning"))
+    for symbol, value, unit, meaning in result.derived.as_rows():
+        line(symbol, float(value), unit, meaning)
+        ws.cell(row=row - 1, column=2).number_format = "0.000###"
+    line("speeds", int(np.asarray(result.speed_kmh).size), "", "number of speeds of the grid"
+         + (" (the last one is V_max)" if case.speed.include_vmax else ""))
+
+    section("Profile points")
+    header(("point", "lateral displacement y [mm]", "unit", "rolling-radius difference dr [mm]"))
+    prof = case.contact.profile
+    for i, (y, d) in enumerate(zip(prof.lateral_mm, prof.delta_r_mm), 1):
+        _number(ws, row, 1, i, number_format="0", border=_BOX, alignment=Alignment(horizontal="left"))
+        _number(ws, row, 2, y, number_format=None, border=_BOX, alignment=Alignment(horizontal="left"))
+        _text(ws, row, 3, "mm", border=_BOX)
+        _number(ws, row, 4, d, number_format=None, border=_BOX, alignment=Alignment(horizontal="left"))
+        row += 1
+
+    ws.freeze_panes = "A2"
+    _print_setup(ws)
+
+
+# ---------------------------------------------------------------------------------------------
+# Charts
+
+def _chart(title, y_title, results_ws, result, attribute):
+    ch = ScatterChart()
+    ch.title = title
+    ch.style = 2
+    ch.scatterStyle = "lineMarker"
+    ch.x_axis.title = "V [km/h]"
+    ch.y_axis.title = y_title
+    ch.x_axis.delete = False  # openpyxl 3.1 hides the axes otherwise
+    ch.y_axis.delete = False
+    ch.x_axis.tickLblPos = "low"  # labels below the plot even when Y1 < 0
+    ch.y_axis.tickLblPos = "low"
+    ch.x_axis.number_format = "0"
+    ch.y_axis.number_format = "0.0" if attribute == "Y1_kN" else "0.00"
+    ch.x_axis.majorTickMark = ch.y_axis.majorTickMark = "out"
+    ch.x_axis.scaling.min = 0
+    v = np.asarray(result.speed_kmh, dtype=float)
+    if v.size:
+        ch.x_axis.scaling.max = float(10 * math.ceil(v.max() / 10.0)) or None
+    ch.legend.position = "b"
+    ch.width = 20  # cm
+    ch.height = 12.5
+    last = FIRST_DATA_ROW + v.size - 1
+    xref = Reference(results_ws, min_col=V_COLUMN, min_row=FIRST_DATA_ROW, max_row=last)
+    for k, cr in enumerate(result.cases):
+        col = block_column(k, attribute)
+        yref = Reference(results_ws, min_col=col, min_row=FIRST_DATA_ROW, max_row=last)
+        s = Series(yref, xref, title=ILLEGAL_CHARACTERS_RE.sub("\ufffd", case_header(cr)))
+        s.marker.symbol = "none"
+        s.smooth = False
+        s.graphicalProperties.line.width = 22000  # EMU, about 1.75 pt
+        ch.series.append(s)
+    return ch
+
+
+def _charts_sheet(ws, results_ws, result):
+    r = result.case.track.radius_m
+    if not result.cases:
+        _text(ws, 1, 1, "no coupling case is enabled: no chart")
+        return
+    ws.add_chart(_chart(f"Guiding force Y1, R = {r:g} m", "Y1 [kN]",
+                        results_ws, result, "Y1_kN"), "A1")
+    ws.add_chart(_chart(f"Derailment quotient Y/Q, R = {r:g} m", "Y/Q [-]",
+                        results_ws, result, "Y_over_Q"), "A27")
+    _print_setup(ws, orientation="portrait", pages_down=1)
+    ws.print_area = "A1:L52"
+
+
+# ---------------------------------------------------------------------------------------------
+# workbook
+
+def build_workbook(result, case_file=None, *, now: _dt.datetime | None = None) -> Workbook:
+    """The report of a ``SweepResult`` as an openpyxl Workbook (sheets Results, Inputs,
+    Charts). ``case_file``: the case file's name or path (None: unsaved case); ``now``: the
+    report date (default: the current local time)."""
+    now = (now or _dt.datetime.now()).replace(microsecond=0)
+    wb = Workbook()
+    results = wb.active
+    results.title = RESULTS_SHEET
+    inputs = wb.create_sheet(INPUTS_SHEET)
+    charts = wb.create_sheet(CHARTS_SHEET)
+    _results_sheet(results, result)
+    _inputs_sheet(inputs, result, case_file, now)
+    _charts_sheet(charts, results, result)
+    footer = f"ykq {__version__}, {now.isoformat(sep=' ', timespec='minutes')}"
+    for ws in (results, inputs, charts):
+        _page_header(ws, result.case.name, footer)
+    wb.properties.creator = f"ykq {__version__}"
+    wb.properties.title = ILLEGAL_CHARACTERS_RE.sub("\ufffd", str(result.case.name))
+    wb.properties.created = now
+    wb.active = 0
+    return wb
+
+
+def write_workbook(result, path, case_file=None) -> Path:
+    """Write the Excel report of ``result`` to ``path`` atomically and return the path.
+
+    The workbook is built completely in memory first, then written through a temporary file
+    beside ``path`` and renamed over it: an existing file stays intact until the new one is
+    complete. Raises ``ykq_engine.atomic.WriteError`` (an OSError whose message names the
+    file) when the folder does not exist, is not writable, or the file is locked."""
+    wb = build_workbook(result, case_file)
+    return write_atomic(Path(path), writer=wb.save)
