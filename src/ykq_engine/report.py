@@ -30,6 +30,8 @@ from __future__ import annotations
 
 import datetime as _dt
 import math
+import threading
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -48,7 +50,7 @@ __all__ = [
     "RESULTS_SHEET", "INPUTS_SHEET", "CHARTS_SHEET", "TITLE_ROW", "CASE_HEADER_ROW",
     "COLUMN_HEADER_ROW", "FIRST_DATA_ROW", "V_COLUMN", "NOTE_COLUMN", "F_CN_COLUMN",
     "F_V_COLUMN", "FIRST_BLOCK_COLUMN", "BLOCK_COLUMNS", "NUMBER_FORMAT", "VMAX_NOTE",
-    "case_header", "block_column", "build_workbook", "write_workbook",
+    "case_header", "block_column", "build_workbook", "save_exact", "write_workbook",
 ]
 
 RESULTS_SHEET = "Results"
@@ -491,4 +493,42 @@ def write_workbook(result, path, case_file=None) -> Path:
     complete. Raises ``ykq_engine.atomic.WriteError`` (an OSError whose message names the
     file) when the folder does not exist, is not writable, or the file is locked."""
     wb = build_workbook(result, case_file)
-    return write_atomic(Path(path), writer=wb.save)
+    return write_atomic(Path(path), writer=lambda fh: save_exact(wb, fh))
+
+
+_SAVE_LOCK = threading.Lock()
+
+
+def _exact_string(value, _fallback):
+    if isinstance(value, float) and math.isfinite(value):
+        return repr(float(value))  # shortest text that reads back as the same float
+    return _fallback(value)
+
+
+@contextmanager
+def _exact_floats():
+    """openpyxl 3.1 writes cell numbers with "%.16g", which loses the 17th digit of some
+    floats (42.186028693741164 -> 42.18602869374116). While saving, write them with repr()
+    instead, which Excel and LibreOffice read back exactly. Only the cell writer's
+    formatting is replaced, and only for the duration of the save."""
+    try:
+        from openpyxl.cell import _writer
+    except ImportError:  # another openpyxl layout: keep its own formatting
+        yield
+        return
+    with _SAVE_LOCK:
+        original = getattr(_writer, "safe_string", None)
+        if original is None:
+            yield
+            return
+        _writer.safe_string = lambda value: _exact_string(value, original)
+        try:
+            yield
+        finally:
+            _writer.safe_string = original
+
+
+def save_exact(wb: Workbook, fileobj) -> None:
+    """``wb.save(fileobj)`` with every cell number written at full float precision."""
+    with _exact_floats():
+        wb.save(fileobj)
