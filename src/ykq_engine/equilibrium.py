@@ -28,7 +28,7 @@ import numpy as np
 
 from . import contact, creep, geometry
 from .profile import Profile, wheel_delta_r_mm
-from .units import mm_to_m
+from .units import m_to_mm, mm_to_m
 
 FREE, SECANT, ROPE = 0, 1, 2
 POSITION_NAMES = np.array(["free", "secant", "rope"])
@@ -146,7 +146,7 @@ class _Evaluator:
         m = self.m
         a = m.pitch_m
         y1 = np.full(np.shape(p), m.flange_contact_mm)  # axle 1 at the exterior rail
-        y2 = m.flange_contact_mm - 1000.0 * geometry.approach_m(p, a, m.radius_m)  # eq. (3)
+        y2 = m.flange_contact_mm - m_to_mm(geometry.approach_m(p, a, m.radius_m))  # eq. (3)
         ax1 = axle_state(m, p, y1, self.n_e, self.n_i, self.eta)
         ax2 = axle_state(m, p - a, y2, self.n_e, self.n_i, self.eta)
         return ax1, ax2
