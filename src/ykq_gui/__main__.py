@@ -1,0 +1,7 @@
+"""``python -m ykq_gui [CASE.toml]``."""
+
+import sys
+
+from .app import main
+
+sys.exit(main())

@@ -1,0 +1,97 @@
+"""Recomputation off the edit path: rapid edits coalesce into one sweep (a 0-ms single-shot
+timer); a sweep that took longer than ``THREAD_THRESHOLD_S`` last time runs in the thread pool
+and results of superseded cases are dropped."""
+
+from __future__ import annotations
+
+import time
+
+from PySide6.QtCore import QObject, QRunnable, QThreadPool, QTimer, Signal
+
+import ykq_engine
+from ykq_engine import CaseError
+
+THREAD_THRESHOLD_S = 0.050
+
+
+def run_sweep(case):
+    """(result, problems, error text): exactly one of result / problems / error is set."""
+    try:
+        return ykq_engine.sweep(case), None, None
+    except CaseError as exc:
+        return None, list(exc.problems), None
+    except Exception as exc:  # an engine failure must not take the window down
+        return None, None, f"the engine failed on this case: {type(exc).__name__}: {exc}"
+
+
+class _Signals(QObject):
+    done = Signal(int, object, float)
+
+
+class _Job(QRunnable):
+    def __init__(self, generation: int, case, signals: _Signals):
+        super().__init__()
+        self.generation, self.case, self.signals = generation, case, signals
+        self.setAutoDelete(True)
+
+    def run(self) -> None:
+        t0 = time.perf_counter()
+        out = run_sweep(self.case)
+        self.signals.done.emit(self.generation, out, time.perf_counter() - t0)
+
+
+class Computer(QObject):
+    """``finished(generation, case, result, problems, error)`` for the newest requested case."""
+
+    finished = Signal(int, object, object, object, object)
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.threshold_s = THREAD_THRESHOLD_S
+        self.last_duration_s = 0.0
+        self.generation = 0  # of the newest request
+        self.completed = 0  # generation of the newest result delivered
+        self.threaded_runs = 0
+        self._case = None
+        self._cases: dict[int, object] = {}
+        self._timer = QTimer(self)
+        self._timer.setSingleShot(True)
+        self._timer.setInterval(0)
+        self._timer.timeout.connect(self._run)
+        self._signals = _Signals(self)
+        self._signals.done.connect(self._done)
+        self.pool = QThreadPool.globalInstance()
+
+    def request(self, case) -> None:
+        """Ask for a sweep of ``case``; several requests before the event loop runs give one."""
+        self._case = case
+        self.generation += 1
+        self._timer.start()
+
+    @property
+    def busy(self) -> bool:
+        return self._timer.isActive() or self.completed < self.generation
+
+    def _run(self) -> None:
+        gen, case = self.generation, self._case
+        if self.last_duration_s > self.threshold_s:
+            self.threaded_runs += 1
+            self._cases[gen] = case
+            self.pool.start(_Job(gen, case, self._signals))
+            return
+        t0 = time.perf_counter()
+        out = run_sweep(case)
+        self.last_duration_s = time.perf_counter() - t0
+        self._deliver(gen, case, out)
+
+    def _done(self, gen: int, out, duration: float) -> None:
+        case = self._cases.pop(gen, None)
+        self.last_duration_s = duration
+        if gen != self.generation:
+            return  # stale: a newer edit is on its way
+        self._deliver(gen, case, out)
+
+    def _deliver(self, gen: int, case, out) -> None:
+        self.completed = gen
+        result, problems, error = out
+        self.finished.emit(gen, case, result, problems, error)

@@ -1,0 +1,153 @@
+"""The edited case, its file and its undo history.
+
+A ``Case`` is immutable, so every edit is a ``CaseCommand`` holding the case before and after:
+undo and redo swap whole cases. Consecutive spin-box steps of one field merge into one command.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import replace
+from pathlib import Path
+
+from PySide6.QtCore import QObject, Signal
+from PySide6.QtGui import QUndoCommand, QUndoStack
+
+import ykq_engine
+from ykq_engine import Case, CouplingCase
+from ykq_engine.coupling import PRESETS
+
+from .fields import label
+
+_COUPLING_KEY = re.compile(r"^coupling\[(\d+)\]\.(\w+)$")
+
+
+def parse_coupling_key(key: str) -> tuple[int, str] | None:
+    """``coupling[2].force_kN`` -> (1, "force_kN") (0-based index), else None."""
+    m = _COUPLING_KEY.match(key)
+    return (int(m.group(1)) - 1, m.group(2)) if m else None
+
+
+def get_value(case: Case, key: str):
+    ck = parse_coupling_key(key)
+    if ck:
+        return getattr(case.couplings[ck[0]], ck[1])
+    return case.get(key)
+
+
+def with_value(case: Case, key: str, value) -> Case:
+    """The case with one key changed; coupling numbers leave their preset (-> "custom")."""
+    ck = parse_coupling_key(key)
+    if ck is None:
+        return case.set(key, value)
+    i, name = ck
+    c = replace(case.couplings[i], **{name: value})
+    if name in ("compression_mm", "force_kN", "bg_m"):
+        p = PRESETS.get(c.preset)
+        if p is None or (c.compression_mm, c.force_kN, c.bg_m) != (p.compression_mm, p.force_kN, p.bg_m):
+            c = replace(c, preset="custom")
+    cs = list(case.couplings)
+    cs[i] = c
+    return replace(case, couplings=tuple(cs))
+
+
+def with_preset(case: Case, index: int, preset_key: str) -> Case:
+    """Coupling ``index`` (0-based) takes C_T, F_TLC and BG of a preset; a label that was a
+    preset's default label follows the preset."""
+    old = case.couplings[index]
+    p = PRESETS[preset_key]
+    default_labels = {q.label for q in PRESETS.values()}
+    new_label = p.label if (old.label in default_labels or not old.label.strip()) else old.label
+    c = CouplingCase(new_label, old.enabled, p.key, p.compression_mm, p.force_kN, p.bg_m)
+    cs = list(case.couplings)
+    cs[index] = c
+    return replace(case, couplings=tuple(cs))
+
+
+class CaseCommand(QUndoCommand):
+    ID = 1701
+
+    def __init__(self, doc: "CaseDocument", old: Case, new: Case, text: str, merge_key: str | None):
+        super().__init__(text)
+        self.doc, self.old, self.new, self.merge_key = doc, old, new, merge_key
+
+    def id(self) -> int:
+        return self.ID
+
+    def mergeWith(self, other) -> bool:
+        if not isinstance(other, CaseCommand) or self.merge_key is None or other.merge_key != self.merge_key:
+            return False
+        self.new = other.new
+        return True
+
+    def redo(self) -> None:
+        self.doc._set_case(self.new)
+
+    def undo(self) -> None:
+        self.doc._set_case(self.old)
+
+
+class CaseDocument(QObject):
+    """Holds the case being edited. ``changed`` is emitted after every change of the case."""
+
+    changed = Signal()
+    pathChanged = Signal()
+
+    def __init__(self, case: Case | None = None, parent=None):
+        super().__init__(parent)
+        self.case = case if case is not None else ykq_engine.paper_case()
+        self.path: Path | None = None
+        self.undo_stack = QUndoStack(self)
+
+    # -- edits (each one undoable) --------------------------------------------------------
+    def edit(self, key: str, value, stepped: bool = False) -> bool:
+        """Set one field (``track.radius_m``, ``coupling[2].force_kN``). Returns whether the
+        case changed."""
+        if get_value(self.case, key) == value and type(get_value(self.case, key)) is type(value):
+            return False
+        new = with_value(self.case, key, value)
+        shown = "from rule" if value is None else value
+        return self.push(new, f"{label(key)} = {shown}", key if stepped else None)
+
+    def apply_preset(self, index: int, preset_key: str) -> bool:
+        return self.push(with_preset(self.case, index, preset_key),
+                         f"coupling ({index + 1}) from preset {PRESETS[preset_key].label}")
+
+    def add_coupling(self, preset_key: str) -> bool:
+        c = CouplingCase.from_preset(preset_key)
+        return self.push(replace(self.case, couplings=self.case.couplings + (c,)), f"add coupling case {c.label}")
+
+    def remove_coupling(self, index: int) -> bool:
+        cs = list(self.case.couplings)
+        removed = cs.pop(index)
+        return self.push(replace(self.case, couplings=tuple(cs)), f"remove coupling case {removed.label}")
+
+    def set_profile(self, profile) -> bool:
+        return self.push(self.case.set("contact.profile", profile), f"wheel profile {profile.name}")
+
+    def push(self, new: Case, text: str, merge_key: str | None = None) -> bool:
+        if new == self.case:
+            return False
+        self.undo_stack.push(CaseCommand(self, self.case, new, text, merge_key))
+        return True
+
+    # -- whole documents (not undoable: they reset the history) ---------------------------
+    def reset(self, case: Case, path: Path | None = None) -> None:
+        self.undo_stack.clear()
+        self.path = Path(path) if path is not None else None
+        self._set_case(case)
+        self.undo_stack.setClean()
+        self.pathChanged.emit()
+
+    def mark_saved(self, path: Path) -> None:
+        self.path = Path(path)
+        self.undo_stack.setClean()
+        self.pathChanged.emit()
+
+    @property
+    def modified(self) -> bool:
+        return not self.undo_stack.isClean()
+
+    def _set_case(self, case: Case) -> None:
+        self.case = case
+        self.changed.emit()

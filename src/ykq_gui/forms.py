@@ -1,0 +1,470 @@
+"""The input forms, grouped as a user thinks of the problem: wagon, track (with the speed grid),
+wheel and rail, coupling cases, method. Every input widget's ``objectName`` is its case-file key
+(``track.radius_m``, ``coupling[2].force_kN``). The forms emit edit requests; the main window
+turns them into undoable commands on the document and calls ``refresh`` with the new case."""
+
+from __future__ import annotations
+
+import math
+
+import pyqtgraph as pg
+from PySide6.QtCore import Qt, Signal
+from PySide6.QtWidgets import (QCheckBox, QComboBox, QFileDialog, QFormLayout, QFrame, QGridLayout,
+                               QGroupBox, QHBoxLayout, QLabel, QLineEdit, QPushButton, QScrollArea,
+                               QSizePolicy, QTabWidget, QVBoxLayout, QWidget)
+
+from ykq_engine import FIELDS, load_profile_csv, s78
+from ykq_engine.case import MAX_COUPLING_CASES, MAX_LABEL_CHARS
+from ykq_engine.coupling import B36_PRESETS, PRESETS, WITHOUT_MOMENT
+
+from . import fields as F
+from .fields import DerivedLabel, FieldSpin, OptionalField
+
+#: the engine's derived values shown beside their inputs: (name on Derived, symbol, unit, meaning)
+DERIVED = {
+    "cant_mm": ("h", "mm", "cant h, eq. (1) unless given"),
+    "overwidening_mm": ("S", "mm", "over-widening S, Table 1 unless given"),
+    "clearance_mm": ("\u03c3", "mm", "clearance of the axle in the track, sigma = base clearance + S"),
+    "vmax_kmh": ("V_max", "km/h", "maximum speed sqrt(R/11.8 (h + I))"),
+    "p_rope_m": ("p_c", "m", "polar distance in the rope position, a/2"),
+    "p_secant_m": ("p_s", "m", "polar distance in the secant position, a/2 + R sigma/a"),
+    "wheel_load_kN": ("Q0", "kN", "static wheel load"),
+    "suspended_mass_t": ("G_cs", "t", "suspended mass, tare - 2 wheelset masses, eq. (23)"),
+    "wind_kN": ("F_v", "kN", "wind force, eq. (24)"),
+}
+
+PRESET_ORDER = (WITHOUT_MOMENT, *B36_PRESETS)
+
+
+def _scrolled(inner: QWidget) -> QScrollArea:
+    area = QScrollArea()
+    area.setWidgetResizable(True)
+    area.setFrameShape(QFrame.NoFrame)
+    area.setWidget(inner)
+    return area
+
+
+class _Panel(QWidget):
+    """Base: a panel of fields. Subclasses add rows with ``number``/``optional``."""
+
+    def __init__(self, forms: "CaseForms"):
+        super().__init__()
+        self.forms = forms
+        self.lay = QVBoxLayout(self)
+        self.lay.setContentsMargins(6, 6, 6, 6)
+
+    def group(self, title: str) -> QFormLayout:
+        box = QGroupBox(title, self)
+        form = QFormLayout(box)
+        form.setFieldGrowthPolicy(QFormLayout.AllNonFixedFieldsGrow)
+        form.setRowWrapPolicy(QFormLayout.WrapLongRows)
+        self.lay.addWidget(box)
+        return form
+
+    def _with_derived(self, widget: QWidget, derived: tuple[str, ...]) -> QWidget:
+        if not derived:
+            return widget
+        holder = QWidget(self)
+        row = QHBoxLayout(holder)
+        row.setContentsMargins(0, 0, 0, 0)
+        row.addWidget(widget, 1)
+        for name in derived:
+            lab = DerivedLabel(name, *DERIVED[name], parent=holder)
+            lab.setSizePolicy(QSizePolicy.Minimum, QSizePolicy.Preferred)
+            self.forms.derived_labels.setdefault(name, []).append(lab)
+            row.addWidget(lab, 0)
+        return holder
+
+    def number(self, form: QFormLayout, key: str, derived: tuple[str, ...] = ()) -> FieldSpin:
+        spin = FieldSpin(key, self)
+        spin.committed.connect(self.forms.edit)
+        self.forms.spins[key] = spin
+        form.addRow(self._label(key), self._with_derived(spin, derived))
+        return spin
+
+    def optional(self, form: QFormLayout, key: str, rule: str, derived_name: str,
+                 derived: tuple[str, ...] = ()) -> OptionalField:
+        w = OptionalField(key, rule, self)
+        w.committed.connect(self.forms.edit)
+        w.derived_name = derived_name
+        self.forms.optionals[key] = w
+        form.addRow(self._label(key), self._with_derived(w, derived))
+        return w
+
+    def _label(self, key: str) -> QLabel:
+        lab = QLabel(F.label(key), self)
+        lab.setToolTip(F.tooltip(key))
+        lab.setBuddy(None)
+        return lab
+
+
+class WagonPanel(_Panel):
+    def __init__(self, forms):
+        super().__init__(forms)
+        f = self.group("Wagon")
+        self.number(f, "wagon.tare_t", ("suspended_mass_t",))
+        self.number(f, "wagon.axle_mass_t")
+        self.number(f, "wagon.wheel_load_t", ("wheel_load_kN",))
+        self.number(f, "wagon.pitch_m", ("p_rope_m",))
+        self.number(f, "wagon.wheel_radius_m")
+        self.number(f, "wagon.lateral_surface_m2", ("wind_kN",))
+        self.number(f, "wagon.cg_height_m")
+        self.number(f, "wagon.wind_height_m")
+        self.number(f, "wagon.flexibility")
+        self.lay.addStretch(1)
+
+
+class TrackPanel(_Panel):
+    def __init__(self, forms):
+        super().__init__(forms)
+        f = self.group("Curve")
+        self.number(f, "track.radius_m", ("p_secant_m",))
+        self.number(f, "track.half_gauge_m")
+        self.optional(f, "track.cant_mm", "from eq. (1)", "cant_mm")
+        self.number(f, "track.cant_deficiency_mm", ("vmax_kmh",))
+        self.optional(f, "track.overwidening_mm", "from Table 1", "overwidening_mm")
+        self.number(f, "track.base_clearance_mm", ("clearance_mm",))
+        self.number(f, "track.wind_pressure_daN_m2")
+        g = self.group("Speed grid")
+        self.number(g, "speed.first_kmh")
+        self.number(g, "speed.step_kmh")
+        box = QCheckBox(F.label("speed.include_vmax"), self)
+        box.setObjectName("speed.include_vmax")
+        box.setToolTip(F.tooltip("speed.include_vmax"))
+        box.toggled.connect(lambda on: self.forms.edit("speed.include_vmax", bool(on), False))
+        self.forms.checks["speed.include_vmax"] = box
+        g.addRow(box)
+        self.lay.addStretch(1)
+
+
+class ContactPanel(_Panel):
+    def __init__(self, forms):
+        super().__init__(forms)
+        box = QGroupBox("Wheel profile", self)
+        box.setObjectName("contact.profile")
+        box.setToolTip("Rolling-radius difference \u0394r against the lateral displacement y of the wheelset, "
+                       "interpolated with three points (eqs. (11)-(12))")
+        v = QVBoxLayout(box)
+        top = QHBoxLayout()
+        self.profile_name = QLabel(box)
+        self.profile_name.setObjectName("contact.profile.name")
+        self.builtin = QPushButton("Bundled S78", box)
+        self.builtin.setObjectName("contact.profile.builtin")
+        self.builtin.setToolTip("Use the bundled S78 worn profile")
+        self.builtin.clicked.connect(lambda: self.forms.profileRequested.emit(s78()))
+        self.csv = QPushButton("Load CSV\u2026", box)
+        self.csv.setObjectName("contact.profile.csv")
+        self.csv.setToolTip("Read a profile from a CSV file with the columns lateral_mm, delta_r_mm")
+        self.csv.clicked.connect(self._choose_csv)
+        top.addWidget(self.profile_name, 1)
+        top.addWidget(self.builtin)
+        top.addWidget(self.csv)
+        v.addLayout(top)
+        self.plot = pg.PlotWidget(box)
+        self.plot.setObjectName("contact.profile.plot")
+        self.plot.setMinimumHeight(self.fontMetrics().height() * 10)
+        self.plot.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Preferred)
+        pi = self.plot.getPlotItem()
+        pi.setLabel("bottom", "y [mm]")
+        pi.setLabel("left", "\u0394r [mm]")
+        pi.showGrid(x=True, y=True, alpha=0.25)
+        pi.setMenuEnabled(False)
+        self.points = pi.plot([], [], pen=None, symbol="o", symbolSize=5, symbolBrush="#0072B2", symbolPen="#0072B2")
+        self.line = pi.plot([], [], pen=pg.mkPen("#0072B2", width=1.5))
+        v.addWidget(self.plot)
+        self.lay.addWidget(box)
+        f = self.group("Rail and contact")
+        self.number(f, "contact.rail_head_radius_m")
+        self.number(f, "contact.shear_modulus_tf_cm2")
+        self.number(f, "contact.poisson_ratio")
+        g = self.group("Friction \u03bc = c0 + c1 Q + c2 Q\u00b2 (Q in t), eq. (15)")
+        self.number(g, "contact.friction_c0")
+        self.number(g, "contact.friction_c1")
+        self.number(g, "contact.friction_c2")
+        self.lay.addStretch(1)
+        self._shown_profile = None
+
+    def _choose_csv(self) -> None:
+        path, _ = QFileDialog.getOpenFileName(self, "Wheel profile (CSV)", "", "CSV files (*.csv);;All files (*)")
+        if path:
+            self.forms.load_profile(path)
+
+    def show_profile(self, profile) -> None:
+        self.profile_name.setText(f"<b>{profile.name}</b> ({len(profile.lateral_mm)} points"
+                                  f"{', bundled' if profile.is_builtin else ''})")
+        if profile == self._shown_profile:
+            return
+        self._shown_profile = profile
+        y, dr = profile.lateral_mm, profile.delta_r_mm
+        self.points.setData(list(y), list(dr))
+        if len(y) >= 3 and not profile.problems():
+            import numpy as np
+            ys = np.linspace(y[0], y[-1], 200)
+            self.line.setData(ys, profile.delta_r_at_mm(ys))
+        else:
+            self.line.setData([], [])
+
+
+class CouplingRow(QGroupBox):
+    """One coupling case: on/off, name, preset, C_T, F_TLC, BG, remove."""
+
+    def __init__(self, forms: "CaseForms", index: int):
+        super().__init__(f"({index + 1})")
+        self.forms, self.index = forms, index
+        n = index + 1
+        pre = f"coupling[{n}]"
+        self.setObjectName(pre)
+        grid = QGridLayout(self)
+        self.enabled = QCheckBox("on", self)
+        self.enabled.setObjectName(f"{pre}.enabled")
+        self.enabled.setToolTip("Compute and draw this coupling case")
+        self.enabled.toggled.connect(lambda on: forms.edit(f"{pre}.enabled", bool(on), False))
+        self.label = QLineEdit(self)
+        self.label.setObjectName(f"{pre}.label")
+        self.label.setMaxLength(MAX_LABEL_CHARS)
+        self.label.setToolTip(f"<b>{pre}.label</b><br>Name of the coupling case (legend and table)")
+        self.label.editingFinished.connect(self._label_done)
+        self.remove = QPushButton("Remove", self)
+        self.remove.setObjectName(f"{pre}.remove")
+        self.remove.setToolTip("Remove this coupling case")
+        self.remove.clicked.connect(lambda: forms.removeRequested.emit(self.index))
+        self.preset = QComboBox(self)
+        self.preset.setObjectName(f"{pre}.preset")
+        self.preset.setToolTip("ERRI B36 RP 32 screw-coupling preset: fills C_T, F_TLC and BG")
+        for p in PRESET_ORDER:
+            self.preset.addItem(p.label, p.key)
+        self.preset.addItem("custom values", "custom")
+        self.preset.activated.connect(self._preset_chosen)
+        self.spins = {}
+        for name in ("compression_mm", "force_kN", "bg_m"):
+            spin = FieldSpin(f"{pre}.{name}", self)
+            spin.committed.connect(forms.edit)
+            self.spins[name] = spin
+        self.moment = QLabel(self)
+        self.moment.setObjectName(f"derived.{pre}.moment")
+        self.moment.setToolTip("Buffing/draw-gear moment M_TLC = BG F_TLC, eq. (19)")
+        grid.addWidget(self.enabled, 0, 0)
+        grid.addWidget(self.label, 0, 1, 1, 4)
+        grid.addWidget(self.remove, 0, 5)
+        grid.addWidget(QLabel("Preset", self), 1, 0)
+        grid.addWidget(self.preset, 1, 1, 1, 5)
+        grid.addWidget(self._caption("compression_mm"), 2, 0)
+        grid.addWidget(self.spins["compression_mm"], 2, 1)
+        grid.addWidget(self._caption("force_kN"), 2, 2)
+        grid.addWidget(self.spins["force_kN"], 2, 3)
+        grid.addWidget(self._caption("bg_m"), 2, 4)
+        grid.addWidget(self.spins["bg_m"], 2, 5)
+        grid.addWidget(self.moment, 3, 1, 1, 5)
+        for c in (1, 3, 5):
+            grid.setColumnStretch(c, 1)
+
+    def _caption(self, name: str) -> QLabel:
+        spin = self.spins[name]
+        lab = QLabel(F.label(spin.key), self)
+        lab.setToolTip(F.tooltip(spin.key))
+        return lab
+
+    def _label_done(self) -> None:
+        text = self.label.text().strip()
+        self.forms.edit(f"coupling[{self.index + 1}].label", text, False)
+
+    def _preset_chosen(self, i: int) -> None:
+        key = self.preset.itemData(i)
+        if key in PRESETS:
+            self.forms.presetRequested.emit(self.index, key)
+        else:
+            self.forms.refresh_couplings()
+
+    def show_case(self, c) -> None:
+        for w in (self.enabled, self.label, self.preset):
+            w.blockSignals(True)
+        self.enabled.setChecked(bool(c.enabled))
+        if self.label.text() != c.label:
+            self.label.setText(c.label)
+        i = self.preset.findData(c.preset)
+        self.preset.setCurrentIndex(i if i >= 0 else self.preset.count() - 1)
+        for w in (self.enabled, self.label, self.preset):
+            w.blockSignals(False)
+        for name, spin in self.spins.items():
+            spin.show_value(getattr(c, name))
+        self.moment.setText(f"M_TLC = BG F_TLC = {c.moment_kNm:.3f} kN m")
+        for w in (self.label, self.preset, *self.spins.values()):
+            w.setEnabled(bool(c.enabled))
+
+
+class CouplingPanel(QWidget):
+    def __init__(self, forms: "CaseForms"):
+        super().__init__()
+        self.forms = forms
+        self.lay = QVBoxLayout(self)
+        self.lay.setContentsMargins(6, 6, 6, 6)
+        intro = QLabel("Coupling cases, numbered as the curves (1), (2) \u2026 of Figures 3 and 4.", self)
+        intro.setWordWrap(True)
+        self.lay.addWidget(intro)
+        self.rows_box = QVBoxLayout()
+        self.lay.addLayout(self.rows_box)
+        add = QHBoxLayout()
+        self.add_preset = QComboBox(self)
+        self.add_preset.setObjectName("coupling.add_preset")
+        for p in PRESET_ORDER:
+            self.add_preset.addItem(p.label, p.key)
+        self.add_button = QPushButton("Add case", self)
+        self.add_button.setObjectName("coupling.add")
+        self.add_button.setToolTip("Add a coupling case made from the chosen preset")
+        self.add_button.clicked.connect(lambda: forms.addRequested.emit(self.add_preset.currentData()))
+        add.addWidget(self.add_preset, 1)
+        add.addWidget(self.add_button)
+        self.lay.addLayout(add)
+        self.lay.addStretch(1)
+        self.rows: list[CouplingRow] = []
+
+    def show_couplings(self, couplings) -> None:
+        if len(self.rows) != len(couplings):
+            for r in self.rows:
+                self.rows_box.removeWidget(r)
+                r.deleteLater()
+            self.rows = []
+            for i in range(len(couplings)):
+                r = CouplingRow(self.forms, i)
+                self.rows_box.addWidget(r)
+                self.rows.append(r)
+        for r, c in zip(self.rows, couplings):
+            r.show_case(c)
+            r.remove.setEnabled(len(couplings) > 1)
+        self.add_button.setEnabled(len(couplings) < MAX_COUPLING_CASES)
+
+
+class MethodPanel(_Panel):
+    def __init__(self, forms):
+        super().__init__(forms)
+        box = QGroupBox("Method", self)
+        grid = QGridLayout(box)
+        self.variant = QComboBox(box)
+        self.variant.setObjectName("method.variant")
+        self.variant.setToolTip(F.tooltip("method.variant"))
+        self.variant.addItem("paper (reproduces Table 4)", "paper")
+        self.variant.addItem("consistent (printed equations read consistently)", "consistent")
+        self.variant.addItem("custom (mixed switches)", "custom")
+        self.variant.model().item(2).setEnabled(False)
+        self.variant.activated.connect(
+            lambda i: forms.edit("method.variant", self.variant.itemData(i), False))
+        grid.addWidget(QLabel("Variant", box), 0, 0)
+        grid.addWidget(self.variant, 0, 1)
+        self.switches: dict[str, QCheckBox] = {}
+        row = 1
+        for key, spec in FIELDS.items():
+            if not key.startswith("method.a"):
+                continue
+            code, text = spec.meaning.split(":", 1)
+            cb = QCheckBox(code, box)
+            cb.setObjectName(key)
+            cb.setToolTip(F.tooltip(key))
+            cb.toggled.connect(lambda on, key=key: forms.edit(key, bool(on), False))
+            lab = QLabel(text.strip() + (f" \u2014 {spec.equation}" if spec.equation else ""), box)
+            lab.setWordWrap(True)
+            lab.setToolTip(F.tooltip(key))
+            lab.setBuddy(cb)
+            grid.addWidget(cb, row, 0, Qt.AlignTop)
+            grid.addWidget(lab, row, 1)
+            self.switches[key] = cb
+            forms.checks[key] = cb
+            row += 1
+        grid.setColumnStretch(1, 1)
+        self.lay.addWidget(box)
+        self.lay.addStretch(1)
+
+    def show_method(self, m) -> None:
+        self.variant.blockSignals(True)
+        self.variant.setCurrentIndex(max(0, self.variant.findData(m.variant)))
+        self.variant.blockSignals(False)
+
+
+class CaseForms(QTabWidget):
+    """All input forms as tabs. Signals carry edit requests to the main window."""
+
+    edited = Signal(str, object, bool)  # key, value (None = derive), stepped
+    presetRequested = Signal(int, str)
+    addRequested = Signal(str)
+    removeRequested = Signal(int)
+    profileRequested = Signal(object)
+    profileError = Signal(str)
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.setObjectName("forms")
+        self.spins: dict[str, FieldSpin] = {}
+        self.optionals: dict[str, OptionalField] = {}
+        self.checks: dict[str, QCheckBox] = {}
+        self.derived_labels: dict[str, list[DerivedLabel]] = {}
+        self.wagon = WagonPanel(self)
+        self.track = TrackPanel(self)
+        self.contact = ContactPanel(self)
+        self.coupling = CouplingPanel(self)
+        self.method = MethodPanel(self)
+        for panel, title in ((self.wagon, "Wagon"), (self.track, "Track"), (self.contact, "Wheel && rail"),
+                             (self.coupling, "Coupling"), (self.method, "Method")):
+            self.addTab(_scrolled(panel), title)
+        self._case = None
+
+    def edit(self, key: str, value, stepped: bool = False) -> None:
+        self.edited.emit(key, value, bool(stepped))
+
+    def load_profile(self, path: str) -> None:
+        try:
+            prof = load_profile_csv(path)
+        except ValueError as exc:
+            self.profileError.emit(str(exc))
+            return
+        self.profileRequested.emit(prof)
+
+    def refresh(self, case, derived) -> None:
+        """Show ``case`` in every widget (no edit signals); ``derived`` may be None."""
+        self._case = case
+        for key, spin in self.spins.items():
+            spin.show_value(case.get(key))
+        for key, w in self.optionals.items():
+            d = getattr(derived, w.derived_name) if derived is not None else None
+            w.show_value(case.get(key), d)
+        for key, cb in self.checks.items():
+            cb.blockSignals(True)
+            cb.setChecked(bool(case.get(key)))
+            cb.blockSignals(False)
+        self.method.show_method(case.method)
+        self.coupling.show_couplings(case.couplings)
+        self.contact.show_profile(case.contact.profile)
+        for name, labels in self.derived_labels.items():
+            value = getattr(derived, name) if derived is not None else None
+            if value is not None and not math.isfinite(value):
+                value = None
+            for lab in labels:
+                lab.show_value(value)
+
+    def refresh_couplings(self) -> None:
+        if self._case is not None:
+            self.coupling.show_couplings(self._case.couplings)
+
+    def field_widgets(self):
+        """Every widget whose objectName is a case key (or key prefix)."""
+        for w in self.findChildren(QWidget):
+            name = w.objectName()
+            if name and "." in name or name.startswith("coupling["):
+                if not name.startswith("derived.") and not name.startswith("qt_"):
+                    yield w
+
+    def mark_problems(self, problems) -> None:
+        """Red border on every widget a problem names; clears the others."""
+        keys = [str(k) for k, _, _ in problems or ()]
+        for w in self.field_widgets():
+            name = w.objectName()
+            bad = any(k == name or k.startswith(name + ".") for k in keys) and not isinstance(w, CouplingRow)
+            if bool(w.property("invalid")) != bad:
+                w.setProperty("invalid", bad)
+                w.style().unpolish(w)
+                w.style().polish(w)
+                w.update()
+        # the tab holding a bad field shows it too
+        for i in range(self.count()):
+            page = self.widget(i)
+            bad = any(bool(w.property("invalid")) for w in page.findChildren(QWidget))
+            title = self.tabText(i).rstrip(" \u26a0")
+            self.setTabText(i, title + (" \u26a0" if bad else ""))

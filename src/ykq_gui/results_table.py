@@ -1,0 +1,147 @@
+"""The results table in the layout of the paper's Table 4: V, F_cn, F_v, then Y1, Q_e, Q_i and
+Y/Q of every coupling case. Copy (Ctrl+C or the button) gives tab-separated text with two
+header lines (case, quantity), ready to paste into a spreadsheet."""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QAbstractTableModel, QModelIndex, Qt
+from PySide6.QtGui import QBrush, QColor, QGuiApplication, QKeySequence, QShortcut
+from PySide6.QtWidgets import (QAbstractItemView, QHBoxLayout, QHeaderView, QLabel, QPushButton,
+                               QTableView, QVBoxLayout, QWidget)
+
+COMMON = (("V", "km/h", "speed_kmh"), ("F_cn", "kN", "F_cn_kN"), ("F_v", "kN", "F_v_kN"))
+PER_CASE = (("Y\u2081", "kN", "Y1_kN"), ("Q_e", "kN", "Q_e_kN"), ("Q_i", "kN", "Q_i_kN"), ("Y/Q", "\u2013", "Y_over_Q"))
+
+
+class ResultsModel(QAbstractTableModel):
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.result = None
+        self.stale = False
+        self._columns: list[tuple[str, str, object, str]] = []  # (case header, quantity, array, unit)
+
+    def set_result(self, result) -> None:
+        self.beginResetModel()
+        self.result = result
+        cols = []
+        if result is not None and result.cases:
+            first = result.cases[0]
+            for name, unit, attr in COMMON:
+                cols.append(("", f"{name} [{unit}]", getattr(first, attr), unit))
+            for cr in result.cases:
+                for name, unit, attr in PER_CASE:
+                    cols.append((f"({cr.number}) {cr.label}", f"{name} [{unit}]", getattr(cr, attr), unit))
+        elif result is not None:
+            cols.append(("", "V [km/h]", result.speed_kmh, "km/h"))
+        self._columns = cols
+        self.stale = False
+        self.endResetModel()
+
+    def set_stale(self, stale: bool) -> None:
+        self.stale = stale
+        if self.rowCount():
+            self.dataChanged.emit(self.index(0, 0), self.index(self.rowCount() - 1, self.columnCount() - 1),
+                                  [Qt.ForegroundRole])
+
+    def rowCount(self, parent=QModelIndex()) -> int:
+        return 0 if parent.isValid() or not self._columns else len(self._columns[0][2])
+
+    def columnCount(self, parent=QModelIndex()) -> int:
+        return 0 if parent.isValid() else len(self._columns)
+
+    def value(self, row: int, column: int) -> float:
+        return float(self._columns[column][2][row])
+
+    def text(self, row: int, column: int) -> str:
+        return f"{self.value(row, column):.3f}"
+
+    def data(self, index, role=Qt.DisplayRole):
+        if not index.isValid():
+            return None
+        if role == Qt.DisplayRole:
+            return self.text(index.row(), index.column())
+        if role == Qt.TextAlignmentRole:
+            return int(Qt.AlignRight | Qt.AlignVCenter)
+        if role == Qt.ForegroundRole and self.stale:
+            return QBrush(QColor("#9e9e9e"))
+        if role == Qt.BackgroundRole and self.result is not None and self.result.cases:
+            group = (index.column() - len(COMMON)) // len(PER_CASE)
+            if index.column() >= len(COMMON) and group % 2 == 0:
+                return QBrush(QColor("#f3f6fa"))
+        if role == Qt.ToolTipRole:
+            case, qty, _, _ = self._columns[index.column()]
+            return f"{case + ': ' if case else ''}{qty}"
+        return None
+
+    def headerData(self, section, orientation, role=Qt.DisplayRole):
+        if role == Qt.DisplayRole:
+            if orientation == Qt.Horizontal:
+                case, qty, _, _ = self._columns[section]
+                number = case.split(" ", 1)[0] if case else ""
+                return f"{number}\n{qty}" if number else f"\n{qty}"
+            return str(section + 1)
+        if role == Qt.ToolTipRole and orientation == Qt.Horizontal:
+            case, qty, _, _ = self._columns[section]
+            return f"{case}\n{qty}" if case else qty
+        return None
+
+    def as_tsv(self, rows=None, columns=None) -> str:
+        """Tab-separated text of the given rows/columns (default all), two header lines."""
+        rows = range(self.rowCount()) if rows is None else rows
+        columns = range(self.columnCount()) if columns is None else columns
+        head1 = "\t".join(self._columns[c][0] for c in columns)
+        head2 = "\t".join(self._columns[c][1] for c in columns)
+        body = ["\t".join(self.text(r, c) for c in columns) for r in rows]
+        return "\n".join([head1, head2, *body]) + "\n"
+
+
+class ResultsTable(QWidget):
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.model = ResultsModel(self)
+        self.view = QTableView(self)
+        self.view.setObjectName("results.table")
+        self.view.setModel(self.model)
+        self.view.setSelectionMode(QAbstractItemView.ExtendedSelection)
+        self.view.setAlternatingRowColors(False)
+        self.view.verticalHeader().setVisible(False)
+        self.view.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeToContents)
+        self.view.horizontalHeader().setDefaultAlignment(Qt.AlignCenter)
+        self.view.setWordWrap(False)
+        self.view.verticalHeader().setDefaultSectionSize(int(self.fontMetrics().height() * 1.5))
+        self.title = QLabel("Results (layout of Table 4)", self)
+        self.title.setObjectName("results.title")
+        self.copy_button = QPushButton("Copy table", self)
+        self.copy_button.setObjectName("results.copy")
+        self.copy_button.setToolTip("Copy the selected cells (or the whole table) as tab-separated text (Ctrl+C)")
+        self.copy_button.clicked.connect(self.copy)
+        QShortcut(QKeySequence.Copy, self.view, self.copy, context=Qt.WidgetWithChildrenShortcut)
+        top = QHBoxLayout()
+        top.setContentsMargins(0, 0, 0, 0)
+        top.addWidget(self.title, 1)
+        top.addWidget(self.copy_button)
+        lay = QVBoxLayout(self)
+        lay.setContentsMargins(0, 0, 0, 0)
+        lay.addLayout(top)
+        lay.addWidget(self.view, 1)
+
+    def set_result(self, result) -> None:
+        self.model.set_result(result)
+        self.set_stale(False)
+
+    def set_stale(self, stale: bool) -> None:
+        self.model.set_stale(stale)
+        self.title.setText("Results (layout of Table 4)" + (" \u2014 stale: last valid result" if stale else ""))
+
+    def selection_tsv(self) -> str:
+        idx = self.view.selectionModel().selectedIndexes() if self.view.selectionModel() else []
+        if len(idx) <= 1:
+            return self.model.as_tsv()
+        rows = sorted({i.row() for i in idx})
+        cols = sorted({i.column() for i in idx})
+        return self.model.as_tsv(rows, cols)
+
+    def copy(self) -> str:
+        text = self.selection_tsv()
+        QGuiApplication.clipboard().setText(text)
+        return text
