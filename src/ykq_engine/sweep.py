@@ -10,10 +10,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import equilibrium, forces, track
+from . import creep, equilibrium, forces, track
+from .geometry import rope_polar_distance_m, secant_polar_distance_m
 from .case import Case, CouplingCase, check
 from .derived import Derived, derive, speeds_kmh
 from .units import mm_to_m, tf_cm2_to_kN_m2
+from .case import CaseError
 
 
 @dataclass(frozen=True)
@@ -74,7 +76,6 @@ def model(case: Case, radius_m=None, overwidening_mm=None) -> equilibrium.Model:
     t, w, c, meth = case.track, case.wagon, case.contact, case.method
     radius = t.radius_m if radius_m is None else radius_m
     s_mm = d.overwidening_mm if overwidening_mm is None else overwidening_mm
-    from .geometry import rope_polar_distance_m, secant_polar_distance_m
     sigma_m = mm_to_m(track.clearance_mm(s_mm, t.base_clearance_mm))
     return equilibrium.Model(
         radius_m=np.asarray(radius, dtype=float),
@@ -104,7 +105,7 @@ def _solve_grid(case: Case, d: Derived, couplings, speed_kmh, radius_m, cant_mm,
     f_v_shown, f_v_eq, dq, q_e, q_i = loads(case, d, f_cn)
     m_tlc = np.array([c.moment_kNm for c in couplings], dtype=float)  # eq. (19)
     m_tlc = m_tlc.reshape((-1,) + (1,) * np.ndim(f_cn))
-    eta = dq / d.wheel_load_kN * t.half_gauge_m  # eq. (7)
+    eta = creep.load_offset_m(dq, d.wheel_load_kN, t.half_gauge_m)  # eq. (7)
     mod = model(case, radius_m, s_mm)
     eq = equilibrium.solve(mod, f_cn + f_v_eq, m_tlc, q_e, q_i, eta)
     yq = equilibrium.derailment_quotient(eq.Y1_kN, q_e, q_i)
@@ -167,7 +168,6 @@ def sweep_grid(case: Case, radii_m, speeds_kmh) -> GridResult:
     h_mm = np.full_like(radii, t.cant_mm) if t.cant_mm is not None else track.cant_mm(radii)
     if np.any(~np.isfinite(s_mm)):
         bad = radii[~np.isfinite(s_mm)].ravel()[0]
-        from .case import CaseError
         raise CaseError([("track.radius_m", float(bad), "must be between 100 and 350 m (Table 1) "
                           "unless track.overwidening_mm is given")])
     d = derive(case)
