@@ -7,8 +7,9 @@ the first or last three), so the interpolant is exact on quadratics and passes t
 node. Vectorised over x.
 
 Speed: the polynomial of eq. (12) through a window (x1, x2, x3) is written once per window in
-the form y2 + b (x - x2) + c (x - x2)^2 (the same polynomial, expanded about the middle node),
-so an evaluation is one search and two multiply-adds.
+the form y_j + b (x - x_j) + c (x - x_j)^2 about the node x_j nearest to x (the same
+polynomial), so an evaluation is one search and two multiply-adds and every node is returned
+exactly.
 """
 
 from __future__ import annotations
@@ -28,16 +29,20 @@ def _windows(x_nodes: tuple, y_nodes: tuple):
         xn, yn = xn[::-1], yn[::-1]
     if np.any(np.diff(xn) <= 0):
         raise ValueError("lagrange3 needs strictly monotonic nodes")
-    # window k uses nodes k-1, k, k+1 (k = 1 .. n-2)
+    # window k uses nodes k-1, k, k+1 (k = 1 .. n-2); eq. (12) expanded about x_k with divided
+    # differences: y_k + B_k (x - x_k) + C_k (x - x_k)^2
     x1, x2, x3 = xn[:-2], xn[1:-1], xn[2:]
     y1, y2, y3 = yn[:-2], yn[1:-1], yn[2:]
-    # eq. (12) expanded about x2: divided differences
     d12 = (y2 - y1) / (x2 - x1)
     d23 = (y3 - y2) / (x3 - x2)
-    c = (d23 - d12) / (x3 - x1)
-    b = d12 + c * (x2 - x1)
+    big_c = (d23 - d12) / (x3 - x1)
+    big_b = d12 + big_c * (x2 - x1)
+    # each node j evaluates the window centred on it (clipped at the ends), expanded about x_j
+    # itself, so that the interpolant returns the node values exactly
+    k = np.clip(np.arange(xn.size), 1, xn.size - 2) - 1
+    b = big_b[k] + 2.0 * big_c[k] * (xn - x2[k])
     mids = 0.5 * (xn[:-1] + xn[1:])  # nearest node of x: searchsorted over the midpoints
-    return mids, x2.copy(), y2.copy(), b, c
+    return mids, xn.copy(), yn.copy(), b, big_c[k]
 
 
 def lagrange3(x_nodes, y_nodes, x):
@@ -47,9 +52,8 @@ def lagrange3(x_nodes, y_nodes, x):
     points. ``x`` may be any array; the result has its shape. No extrapolation guard: callers
     validate the range (the case validation does it for the profile and for Tables 2 and 3).
     """
-    mids, x2, y2, b, c = _windows(tuple(map(float, x_nodes)), tuple(map(float, y_nodes)))
+    mids, xj, yj, b, c = _windows(tuple(map(float, x_nodes)), tuple(map(float, y_nodes)))
     xq = np.asarray(x, dtype=float)
-    nearest = np.searchsorted(mids, xq)  # index of the nearest node
-    k = np.clip(nearest - 1, 0, x2.size - 1)  # window centred on it, clipped at the ends
-    dx = xq - x2[k]
-    return y2[k] + dx * (b[k] + dx * c[k])
+    j = np.searchsorted(mids, xq)  # index of the nearest node
+    dx = xq - xj[j]
+    return yj[j] + dx * (b[j] + dx * c[j])
