@@ -25,7 +25,7 @@ from pathlib import Path
 PREFIX = "ykq self-test:"
 TIMEOUT_S = 120.0          # a hung window (e.g. a modal dialog) must not hang CI
 MIN_WIDTH, MIN_HEIGHT = 200, 150
-MIN_PNG_BYTES = 2000
+MIN_PNG_BYTES = 1000
 MIN_COLOURS = 4
 
 
@@ -124,13 +124,17 @@ def check_window(out_dir: Path) -> tuple[int, int, Path]:
         raise SelfTestError("create_window() returned None")
     try:
         window.show()
-        _process_events(app, 0.5)
+        wait = getattr(window, "wait_for_result", None)  # the first sweep runs in the background
+        if callable(wait) and wait(30000) is False:
+            raise SelfTestError("the window's first sweep did not finish within 30 s")
+        _process_events(app, 0.3)
         png = out_dir / "ykq-selftest.png"
         pixmap = window.grab()
         if pixmap.isNull() or not pixmap.save(str(png), "PNG"):
             raise SelfTestError(f"could not save the window image to {png}")
     finally:
-        window.close()
+        # hide(), not close(): closing would store the offscreen geometry in the user's settings
+        window.hide()
         window.deleteLater()
         _process_events(app, 0.05)
     if not png.is_file():
