@@ -30,8 +30,10 @@ from . import contact, creep, geometry
 from .profile import Profile, wheel_delta_r_mm
 from .units import m_to_mm, mm_to_m
 
-FREE, SECANT, ROPE = 0, 1, 2
-POSITION_NAMES = np.array(["free", "secant", "rope"])
+FREE, SECANT, ROPE, NONE = 0, 1, 2, 3
+#: NONE: no equilibrium could be evaluated (a wheel unloaded: possible in radius-speed grids
+#: beyond V_max, never in a validated sweep up to V_max)
+POSITION_NAMES = np.array(["free", "secant", "rope", "none"])
 
 #: the paper's effective wind in the load transfer while F_cn < 0 (switch A5), kN
 A5_LOAD_TRANSFER_WIND_KN = 0.043
@@ -169,10 +171,14 @@ class _Evaluator:
 def solve(m: Model, f_kN, m_tlc_kNm, n_e_kN, n_i_kN, eta_m) -> Equilibrium:
     """Position, polar distance and guiding forces for arrays of F, M_TLC and wheel loads.
 
-    The free-position residual g(p) decreases with p (the rear axle's lateral creep force grows
-    with p). g(p_c) < 0: the free solution lies before p_c, rope position at p = p_c;
-    g(p_s) > 0: it lies beyond p_s, secant position at p = p_s; otherwise bisection on
-    [p_c, p_s] to BISECTION_TOL_M gives the free position.
+    g(p) = a P2(p) is the flange force axle 2 would need at p with P1 balancing the lateral
+    forces. The secant position (interior rail on axle 2, P2 > 0) is in equilibrium when
+    g(p_s) > 0, the rope position (exterior rail, P2 < 0) when g(p_c) < 0, a free position at a
+    root of g. Usually g decreases with p (the rear axle's lateral creep force grows with p) and
+    exactly one holds; where it does not (g can rise just after p_c, where the rear axle leaves
+    the steep flange part of the profile) several may hold and the engine takes, in this order,
+    secant, rope, then the free root found by bisection on [p_c, p_s] to BISECTION_TOL_M.
+    Points where the residual is not finite (a wheel unloaded) get position NONE and NaN.
     """
     shape = np.broadcast_shapes(np.shape(f_kN), np.shape(m_tlc_kNm), np.shape(n_e_kN),
                                 np.shape(m.radius_m))
@@ -182,6 +188,7 @@ def solve(m: Model, f_kN, m_tlc_kNm, n_e_kN, n_i_kN, eta_m) -> Equilibrium:
     g_c = np.broadcast_to(ev.free_residual(m.p_rope_m, at_c), shape)
     g_s = np.broadcast_to(ev.free_residual(m.p_secant_m, at_s), shape)
     position = np.where(g_s > 0.0, SECANT, np.where(g_c < 0.0, ROPE, FREE))
+    position = np.where(np.isfinite(g_c) & np.isfinite(g_s), position, NONE)
     secant = position == SECANT
     p = np.where(secant, np.broadcast_to(m.p_secant_m, shape), np.broadcast_to(m.p_rope_m, shape))
     ax1, ax2 = (_select(secant, s_, c_, shape) for s_, c_ in zip(at_s, at_c))

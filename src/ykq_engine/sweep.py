@@ -149,11 +149,11 @@ class GridResult:
     radius_m: np.ndarray
     speed_kmh: np.ndarray
     vmax_kmh: np.ndarray  # per radius
-    admissible: np.ndarray  # (n_radii, n_speeds): speed <= V_max(R)
+    admissible: np.ndarray  # (n_radii, n_speeds): speed <= V_max(R) and every case solved
     labels: list[str]
     Y1_kN: np.ndarray
     Y_over_Q: np.ndarray
-    position: np.ndarray  # codes: equilibrium.FREE / SECANT / ROPE
+    position: np.ndarray  # codes: equilibrium.FREE / SECANT / ROPE / NONE
 
 
 def sweep_grid(case: Case, radii_m, speeds_kmh) -> GridResult:
@@ -172,9 +172,11 @@ def sweep_grid(case: Case, radii_m, speeds_kmh) -> GridResult:
                           "unless track.overwidening_mm is given")])
     d = derive(case)
     enabled = [c for c in case.couplings if c.enabled]
-    _, _, _, _, eq, yq = _solve_grid(case, d, enabled, v, radii, h_mm, s_mm)
+    with np.errstate(invalid="ignore", divide="ignore"):  # unloaded wheels beyond V_max -> NONE
+        _, _, _, _, eq, yq = _solve_grid(case, d, enabled, v, radii, h_mm, s_mm)
     shape = (len(enabled), radii.size, v.size)
     vmax = track.vmax_kmh(radii, h_mm, t.cant_deficiency_mm).ravel()
-    return GridResult(radii.ravel(), v.ravel(), vmax, v <= vmax[:, None] + 1e-9,
+    solved = np.all(eq.position != equilibrium.NONE, axis=0) if eq.position.ndim == 3 else eq.position != equilibrium.NONE
+    return GridResult(radii.ravel(), v.ravel(), vmax, (v <= vmax[:, None] + 1e-9) & solved,
                       [c.label for c in enabled], np.broadcast_to(eq.Y1_kN, shape),
                       np.broadcast_to(yq, shape), np.broadcast_to(eq.position, shape))
