@@ -322,6 +322,8 @@ class CouplingPanel(QWidget):
         if len(self.rows) != len(couplings):
             for r in self.rows:
                 self.rows_box.removeWidget(r)
+                r.hide()
+                r.setParent(None)  # out of the widget tree now (findChild), deleted later
                 r.deleteLater()
             self.rows = []
             for i in range(len(couplings)):

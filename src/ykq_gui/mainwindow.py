@@ -281,7 +281,11 @@ class MainWindow(QMainWindow):
         path = str(path)
         try:
             if path.lower().endswith(".svg"):
-                exporters.SVGExporter(plot.getPlotItem()).export(path)
+                try:
+                    exporters.SVGExporter(plot.getPlotItem()).export(path)
+                except ValueError:
+                    # pyqtgraph 0.14's SVGExporter cannot parse the path syntax Qt >= 6.9 writes
+                    self._svg_by_qt(plot, path)
             else:
                 ex = exporters.ImageExporter(plot.getPlotItem())
                 ex.parameters()["width"] = max(1600, int(plot.width() * 2))
@@ -294,6 +298,24 @@ class MainWindow(QMainWindow):
             return False
         self.statusBar().showMessage(f"Exported {path}", 5000)
         return True
+
+    @staticmethod
+    def _svg_by_qt(plot, path: str) -> None:
+        from PySide6.QtCore import QRect, QSize
+        from PySide6.QtGui import QPainter
+        from PySide6.QtSvg import QSvgGenerator
+        gen = QSvgGenerator()
+        gen.setFileName(path)
+        size = QSize(plot.width(), plot.height())
+        gen.setSize(size)
+        gen.setViewBox(QRect(0, 0, size.width(), size.height()))
+        gen.setTitle(plot.base_title)
+        gen.setDescription("ykq: " + plot.base_title)
+        painter = QPainter(gen)
+        try:
+            plot.render(painter)
+        finally:
+            painter.end()
 
     def export_excel(self, path=None) -> bool:
         if self.result is None or self.problems or self.error:
