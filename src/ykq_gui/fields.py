@@ -126,9 +126,13 @@ class FieldSpin(QDoubleSpinBox):
 
     def show_value(self, value: float) -> None:
         """Display a case value without emitting ``committed``."""
+        d = _decimals_for(float(value), self._base_decimals)
+        if d == self.decimals() and self.value() == float(value):
+            return  # unchanged: no relayout, no repaint
         self.blockSignals(True)
         try:
-            self.setDecimals(_decimals_for(float(value), self._base_decimals))
+            if d != self.decimals():
+                self.setDecimals(d)
             self.setValue(float(value))
         finally:
             self.blockSignals(False)
@@ -164,8 +168,9 @@ class OptionalField(QWidget):
         self.auto.blockSignals(True)
         self.auto.setChecked(value is None)
         self.auto.blockSignals(False)
-        self.spin.setReadOnly(value is None)
-        self.spin.setButtonSymbols(QDoubleSpinBox.NoButtons if value is None else QDoubleSpinBox.UpDownArrows)
+        if self.spin.isReadOnly() != (value is None):
+            self.spin.setReadOnly(value is None)
+            self.spin.setButtonSymbols(QDoubleSpinBox.NoButtons if value is None else QDoubleSpinBox.UpDownArrows)
         shown = derived if value is None else value
         if shown is not None and math.isfinite(shown):
             self.spin.show_value(shown)

@@ -407,6 +407,7 @@ class CaseForms(QTabWidget):
                              (self.coupling, "Coupling"), (self.method, "Method")):
             self.addTab(_scrolled(panel), title)
         self._case = None
+        self._marked = True
 
     def edit(self, key: str, value, stepped: bool = False) -> None:
         self.edited.emit(key, value, bool(stepped))
@@ -456,6 +457,9 @@ class CaseForms(QTabWidget):
     def mark_problems(self, problems) -> None:
         """Red border on every widget a problem names; clears the others."""
         keys = [str(k) for k, _, _ in problems or ()]
+        if not keys and not self._marked:
+            return
+        self._marked = bool(keys)
         for w in self.field_widgets():
             name = w.objectName()
             bad = any(k == name or k.startswith(name + ".") for k in keys) and not isinstance(w, CouplingRow)
@@ -469,4 +473,6 @@ class CaseForms(QTabWidget):
             page = self.widget(i)
             bad = any(bool(w.property("invalid")) for w in page.findChildren(QWidget))
             title = self.tabText(i).rstrip(" \u26a0")
-            self.setTabText(i, title + (" \u26a0" if bad else ""))
+            new = title + (" \u26a0" if bad else "")
+            if new != self.tabText(i):  # a new tab text re-lays out the tab bar: only on change
+                self.setTabText(i, new)

@@ -98,6 +98,7 @@ class ResultPlots(QWidget):
         lay.addWidget(self.readout)
         self.result = None
         self.stale = False
+        self._stale_shown = False
         for p in (self.y1, self.yq):
             p.scene().sigMouseMoved.connect(lambda pos, p=p: self._mouse_moved(p, pos))
 
@@ -133,15 +134,18 @@ class ResultPlots(QWidget):
                 plot.addItem(marks)
                 plot.curves.append(item)
                 plot.markers.append(marks)
-        plot.legend.clear()
-        longest = max((len(positions_text(cr.position)) for cr in cases), default=0)
-        plot.legend.setColumnCount(max(1, min(4 if longest <= 8 else 2, len(cases))))
+        texts = [f"({cr.number}) {positions_text(cr.position)}" for cr in cases]
+        if [label.text for _, label in plot.legend.items] != texts:
+            plot.legend.clear()
+            longest = max((len(t) for t in texts), default=0)
+            plot.legend.setColumnCount(max(1, min(4 if longest <= 12 else 2, len(cases))))
+            for item, text in zip(plot.curves, texts):
+                plot.legend.addItem(item, text)
         for item, marks, cr in zip(plot.curves, plot.markers, cases):
             y = getattr(cr, attr)
             item.setData(cr.speed_kmh, y)
             marks.setData(x=cr.speed_kmh, y=y, symbol=[SYMBOLS.get(str(p), "o") for p in cr.position])
             item.case_number = cr.number
-            plot.legend.addItem(item, f"({cr.number}) {positions_text(cr.position)}")
         ys = [getattr(cr, attr) for cr in cases]
         if ys:
             lo = min(0.0, float(min(np.min(y) for y in ys)))
@@ -162,6 +166,9 @@ class ResultPlots(QWidget):
         self.caption.setText(" &nbsp;&nbsp; ".join(parts) + f"<br><i>Markers show the axle position: {marks}</i>")
 
     def set_stale(self, stale: bool) -> None:
+        if stale == self.stale and self._stale_shown:
+            return  # a new title re-lays out the plot: only on change
+        self._stale_shown = True
         self.stale = stale
         for plot in (self.y1, self.yq):
             colour = STALE_COLOUR if stale else "k"

@@ -9,6 +9,11 @@ from PySide6.QtGui import QBrush, QColor, QGuiApplication, QKeySequence, QShortc
 from PySide6.QtWidgets import (QAbstractItemView, QHBoxLayout, QHeaderView, QLabel, QPushButton,
                                QTableView, QVBoxLayout, QWidget)
 
+DISPLAY, ALIGN_ROLE, FG, BG, TIP = (Qt.DisplayRole, Qt.TextAlignmentRole, Qt.ForegroundRole, Qt.BackgroundRole,
+                                 Qt.ToolTipRole)
+RIGHT = int((Qt.AlignRight | Qt.AlignVCenter).value)
+GREY, BAND = QBrush(QColor("#9e9e9e")), QBrush(QColor("#f3f6fa"))
+
 COMMON = (("V", "km/h", "speed_kmh"), ("F_cn", "kN", "F_cn_kN"), ("F_v", "kN", "F_v_kN"))
 PER_CASE = (("Y\u2081", "kN", "Y1_kN"), ("Q_e", "kN", "Q_e_kN"), ("Q_i", "kN", "Q_i_kN"), ("Y/Q", "\u2013", "Y_over_Q"))
 
@@ -19,6 +24,8 @@ class ResultsModel(QAbstractTableModel):
         self.result = None
         self.stale = False
         self._columns: list[tuple[str, str, object, str]] = []  # (case header, quantity, array, unit)
+        self._text: list[list[str]] = []
+        self._band: list[bool] = []
 
     def set_result(self, result) -> None:
         self.beginResetModel()
@@ -34,6 +41,9 @@ class ResultsModel(QAbstractTableModel):
         elif result is not None:
             cols.append(("", "V [km/h]", result.speed_kmh, "km/h"))
         self._columns = cols
+        # every cell's text once per result: the view asks for it many times
+        self._text = [[f"{v:.3f}" for v in col[2]] for col in cols]
+        self._band = [c >= len(COMMON) and ((c - len(COMMON)) // len(PER_CASE)) % 2 == 0 for c in range(len(cols))]
         self.stale = False
         self.endResetModel()
 
@@ -53,22 +63,18 @@ class ResultsModel(QAbstractTableModel):
         return float(self._columns[column][2][row])
 
     def text(self, row: int, column: int) -> str:
-        return f"{self.value(row, column):.3f}"
+        return self._text[column][row]
 
-    def data(self, index, role=Qt.DisplayRole):
-        if not index.isValid():
-            return None
-        if role == Qt.DisplayRole:
-            return self.text(index.row(), index.column())
-        if role == Qt.TextAlignmentRole:
-            return int(Qt.AlignRight | Qt.AlignVCenter)
-        if role == Qt.ForegroundRole and self.stale:
-            return QBrush(QColor("#9e9e9e"))
-        if role == Qt.BackgroundRole and self.result is not None and self.result.cases:
-            group = (index.column() - len(COMMON)) // len(PER_CASE)
-            if index.column() >= len(COMMON) and group % 2 == 0:
-                return QBrush(QColor("#f3f6fa"))
-        if role == Qt.ToolTipRole:
+    def data(self, index, role=DISPLAY):
+        if role == DISPLAY:
+            return self._text[index.column()][index.row()]
+        if role == ALIGN_ROLE:
+            return RIGHT
+        if role == FG:
+            return GREY if self.stale else None
+        if role == BG:
+            return BAND if self._band[index.column()] else None
+        if role == TIP:
             case, qty, _, _ = self._columns[index.column()]
             return f"{case + ': ' if case else ''}{qty}"
         return None
@@ -105,7 +111,7 @@ class ResultsTable(QWidget):
         self.view.setSelectionMode(QAbstractItemView.ExtendedSelection)
         self.view.setAlternatingRowColors(False)
         self.view.verticalHeader().setVisible(False)
-        self.view.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeToContents)
+        self.view.horizontalHeader().setSectionResizeMode(QHeaderView.Interactive)
         self.view.horizontalHeader().setDefaultAlignment(Qt.AlignCenter)
         self.view.setWordWrap(False)
         self.view.verticalHeader().setDefaultSectionSize(int(self.fontMetrics().height() * 1.5))
@@ -126,7 +132,10 @@ class ResultsTable(QWidget):
         lay.addWidget(self.view, 1)
 
     def set_result(self, result) -> None:
+        columns = self.model.columnCount()
         self.model.set_result(result)
+        if self.model.columnCount() != columns:  # sizing all cells is slow: only on a new layout
+            self.view.resizeColumnsToContents()
         self.set_stale(False)
 
     def set_stale(self, stale: bool) -> None:
