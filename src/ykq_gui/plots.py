@@ -50,9 +50,8 @@ class _Plot(pg.PlotWidget):
         self.legend.setPen(pg.mkPen("#bdbdbd"))
         self.zero = pg.InfiniteLine(pos=0.0, angle=0, pen=pg.mkPen("k", width=1))
         pi.addItem(self.zero, ignoreBounds=True)
-        self.vmax = pg.InfiniteLine(pos=0.0, angle=90, pen=pg.mkPen("#616161", width=1, style=Qt.DashLine),
-                                    label="V_max", labelOpts={"position": 0.06, "color": "#424242",
-                                                              "anchors": [(1, 0), (1, 0)]})
+        # V_max: a dashed line, its value in the axis label (a label on the line hides curves)
+        self.vmax = pg.InfiniteLine(pos=0.0, angle=90, pen=pg.mkPen("#616161", width=1, style=Qt.DashLine))
         pi.addItem(self.vmax, ignoreBounds=True)
         self.cursor = pg.InfiniteLine(pos=0.0, angle=90, pen=pg.mkPen("#9e9e9e", width=1, style=Qt.DotLine))
         self.cursor.setVisible(False)
@@ -115,7 +114,7 @@ class ResultPlots(QWidget):
         for plot, attr in ((self.y1, "Y1_kN"), (self.yq, "Y_over_Q")):
             self._draw(plot, result, attr)
             plot.vmax.setValue(result.derived.vmax_kmh)
-            plot.vmax.label.setFormat(f"V_max = {result.derived.vmax_kmh:.2f} km/h")
+            plot.getPlotItem().setLabel("bottom", f"V [km/h]   (dashed: V_max = {result.derived.vmax_kmh:.2f} km/h)")
         self._caption(result)
         self.set_stale(False)
 

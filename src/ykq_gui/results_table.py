@@ -5,7 +5,7 @@ header lines (case, quantity), ready to paste into a spreadsheet."""
 from __future__ import annotations
 
 from PySide6.QtCore import QAbstractTableModel, QModelIndex, Qt
-from PySide6.QtGui import QBrush, QColor, QGuiApplication, QKeySequence, QShortcut
+from PySide6.QtGui import QBrush, QColor, QFont, QGuiApplication, QKeySequence, QShortcut
 from PySide6.QtWidgets import (QAbstractItemView, QHBoxLayout, QHeaderView, QLabel, QPushButton,
                                QTableView, QVBoxLayout, QWidget)
 
@@ -13,6 +13,7 @@ DISPLAY, ALIGN_ROLE, FG, BG, TIP = (Qt.DisplayRole, Qt.TextAlignmentRole, Qt.For
                                  Qt.ToolTipRole)
 RIGHT = int((Qt.AlignRight | Qt.AlignVCenter).value)
 GREY, BAND = QBrush(QColor("#9e9e9e")), QBrush(QColor("#f3f6fa"))
+
 
 COMMON = (("V", "km/h", "speed_kmh"), ("F_cn", "kN", "F_cn_kN"), ("F_v", "kN", "F_v_kN"))
 PER_CASE = (("Y\u2081", "kN", "Y1_kN"), ("Q_e", "kN", "Q_e_kN"), ("Q_i", "kN", "Q_i_kN"), ("Y/Q", "\u2013", "Y_over_Q"))
@@ -26,6 +27,7 @@ class ResultsModel(QAbstractTableModel):
         self._columns: list[tuple[str, str, object, str]] = []  # (case header, quantity, array, unit)
         self._text: list[list[str]] = []
         self._band: list[bool] = []
+        self._vmax_row: int | None = None  # the row of V_max, labelled as in Table 4
 
     def set_result(self, result) -> None:
         self.beginResetModel()
@@ -43,6 +45,10 @@ class ResultsModel(QAbstractTableModel):
         self._columns = cols
         # every cell's text once per result: the view asks for it many times
         self._text = [[f"{v:.3f}" for v in col[2]] for col in cols]
+        self._vmax_row = None
+        if result is not None and result.speed_kmh.size and \
+                abs(result.speed_kmh[-1] - result.derived.vmax_kmh) < 1e-9:
+            self._vmax_row = result.speed_kmh.size - 1
         self._band = [c >= len(COMMON) and ((c - len(COMMON)) // len(PER_CASE)) % 2 == 0 for c in range(len(cols))]
         self.stale = False
         self.endResetModel()
@@ -67,7 +73,13 @@ class ResultsModel(QAbstractTableModel):
 
     def data(self, index, role=DISPLAY):
         if role == DISPLAY:
+            if index.column() == 0 and index.row() == self._vmax_row:
+                return f"{self._text[0][index.row()]} = V_max"
             return self._text[index.column()][index.row()]
+        if role == Qt.FontRole and index.row() == self._vmax_row:
+            font = QFont()
+            font.setBold(True)
+            return font
         if role == ALIGN_ROLE:
             return RIGHT
         if role == FG:

@@ -413,3 +413,16 @@ def test_self_test_is_dispatched_lazily(monkeypatch):
     from ykq_gui import app
     monkeypatch.setattr(ykq_gui.selftest, "main", lambda *a, **k: 3)
     assert app.main(["--self-test"]) == 3
+
+
+def test_vmax_row_and_axis_are_labelled(window):
+    """Table 4 labels its last row '42.186 = V_max'; the copy keeps V a number; the V axes name
+    V_max (the dashed line)."""
+    model = window.table.model
+    last = model.rowCount() - 1
+    assert model.data(model.index(last, 0)) == "42.186 = V_max"
+    assert model.data(model.index(last - 1, 0)) == "42.000"
+    assert model.as_tsv().splitlines()[-1].split("\t")[0] == "42.186"
+    for plot in (window.plots.y1, window.plots.yq):
+        assert plot.vmax.value() == ykq_engine.derive(ykq_engine.paper_case()).vmax_kmh
+        assert "V_max = 42.19 km/h" in plot.getPlotItem().getAxis("bottom").labelText
