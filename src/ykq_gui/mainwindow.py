@@ -11,7 +11,7 @@ from pathlib import Path
 
 from PySide6.QtCore import QByteArray, QSaveFile, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
-from PySide6.QtWidgets import (QApplication, QFileDialog, QLabel, QMainWindow, QMessageBox, QSplitter,
+from PySide6.QtWidgets import (QSizePolicy, QApplication, QFileDialog, QLabel, QMainWindow, QMessageBox, QSplitter,
                                QVBoxLayout, QWidget)
 
 import ykq_engine
@@ -50,6 +50,8 @@ class MainWindow(QMainWindow):
         self.problems_label.setObjectName("problems")
         self.problems_label.setWordWrap(True)
         self.problems_label.setTextInteractionFlags(Qt.TextSelectableByMouse)
+        self.problems_label.setContentsMargins(6, 4, 6, 8)  # wrapped lines must not touch the edge
+        self.problems_label.setSizePolicy(QSizePolicy.Preferred, QSizePolicy.Minimum)
         self.problems_label.hide()
         left = QWidget(self)
         lv = QVBoxLayout(left)
@@ -178,6 +180,9 @@ class MainWindow(QMainWindow):
         self.forms.mark_problems(self.problems)
         self.problems_label.setText("\n".join(lines))
         self.problems_label.show()
+        # a wrapped label in a box layout is laid out one line short: ask for its real height
+        width = self.problems_label.parentWidget().width()
+        self.problems_label.setMinimumHeight(self.problems_label.heightForWidth(width))
         self.plots.set_stale(True)
         self.table.set_stale(True)
         self.statusBar().showMessage(lines[0] + ("  (plots show the last valid result)" if self.result else ""))

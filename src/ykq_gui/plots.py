@@ -56,7 +56,7 @@ class _Plot(pg.PlotWidget):
         self.cursor = pg.InfiniteLine(pos=0.0, angle=90, pen=pg.mkPen("#9e9e9e", width=1, style=Qt.DotLine))
         self.cursor.setVisible(False)
         pi.addItem(self.cursor, ignoreBounds=True)
-        self.stale_text = pg.TextItem("stale: last valid result", color="#b71c1c", anchor=(0, 0))
+        self.stale_text = pg.TextItem("stale: last valid result", color="#b71c1c", anchor=(0, 1))
         self.stale_text.setVisible(False)
         pi.addItem(self.stale_text, ignoreBounds=True)
         self.curves: list[pg.PlotDataItem] = []
@@ -176,7 +176,7 @@ class ResultPlots(QWidget):
             plot.stale_text.setVisible(stale)
             if stale:
                 vr = plot.getPlotItem().viewRange()
-                plot.stale_text.setPos(vr[0][0], vr[1][1])
+                plot.stale_text.setPos(vr[0][0], vr[1][0])  # bottom left: the legend is at the top
             for item in plot.curves + plot.markers:
                 item.setOpacity(0.35 if stale else 1.0)
 
