@@ -114,7 +114,9 @@ class ResultPlots(QWidget):
         for plot, attr in ((self.y1, "Y1_kN"), (self.yq, "Y_over_Q")):
             self._draw(plot, result, attr)
             plot.vmax.setValue(result.derived.vmax_kmh)
-            plot.getPlotItem().setLabel("bottom", f"V [km/h]   (dashed: V_max = {result.derived.vmax_kmh:.2f} km/h)")
+            label = f"V [km/h]   (dashed: V_max = {result.derived.vmax_kmh:.2f} km/h)"
+            if plot.getPlotItem().getAxis("bottom").labelText != label:  # a new label re-lays out the axis
+                plot.getPlotItem().setLabel("bottom", label)
         self._caption(result)
         self.set_stale(False)
 
@@ -143,7 +145,9 @@ class ResultPlots(QWidget):
         for item, marks, cr in zip(plot.curves, plot.markers, cases):
             y = getattr(cr, attr)
             item.setData(cr.speed_kmh, y)
-            marks.setData(x=cr.speed_kmh, y=y, symbol=[SYMBOLS.get(str(p), "o") for p in cr.position])
+            symbols = [SYMBOLS.get(str(p), "o") for p in cr.position]
+            # one symbol for all points when the position never changes (much faster to draw)
+            marks.setData(x=cr.speed_kmh, y=y, symbol=symbols[0] if len(set(symbols)) == 1 else symbols)
             item.case_number = cr.number
         ys = [getattr(cr, attr) for cr in cases]
         if ys:
@@ -152,8 +156,8 @@ class ResultPlots(QWidget):
             span = hi - lo or 1.0
             # room above the curves for the legend row(s), so that it never hides a curve
             rows = -(-len(cases) // plot.legend.columnCount)
-            plot.setYRange(lo - 0.05 * span, hi + (0.10 + 0.13 * rows) * span, padding=0)
-            plot.setXRange(0.0, float(result.derived.vmax_kmh) * 1.02, padding=0)
+            plot.setRange(xRange=(0.0, float(result.derived.vmax_kmh) * 1.02),
+                          yRange=(lo - 0.05 * span, hi + (0.10 + 0.13 * rows) * span), padding=0)
 
     def _caption(self, result) -> None:
         parts = []

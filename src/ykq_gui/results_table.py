@@ -4,6 +4,8 @@ header lines (case, quantity), ready to paste into a spreadsheet."""
 
 from __future__ import annotations
 
+import functools
+
 from PySide6.QtCore import QAbstractTableModel, QModelIndex, Qt
 from PySide6.QtGui import QBrush, QColor, QFont, QGuiApplication, QKeySequence, QShortcut
 from PySide6.QtWidgets import (QAbstractItemView, QHBoxLayout, QHeaderView, QLabel, QPushButton,
@@ -12,6 +14,14 @@ from PySide6.QtWidgets import (QAbstractItemView, QHBoxLayout, QHeaderView, QLab
 DISPLAY, ALIGN_ROLE, FG, BG, TIP = (Qt.DisplayRole, Qt.TextAlignmentRole, Qt.ForegroundRole, Qt.BackgroundRole,
                                  Qt.ToolTipRole)
 RIGHT = int((Qt.AlignRight | Qt.AlignVCenter).value)
+_ROLES = {DISPLAY: 0, ALIGN_ROLE: 1, FG: 2, BG: 3, Qt.FontRole: 4, TIP: 5}
+
+
+@functools.lru_cache(maxsize=1)
+def _bold() -> QFont:
+    font = QFont()
+    font.setBold(True)
+    return font
 GREY, BAND = QBrush(QColor("#9e9e9e")), QBrush(QColor("#f3f6fa"))
 
 
@@ -72,24 +82,25 @@ class ResultsModel(QAbstractTableModel):
         return self._text[column][row]
 
     def data(self, index, role=DISPLAY):
-        if role == DISPLAY:
-            if index.column() == 0 and index.row() == self._vmax_row:
-                return f"{self._text[0][index.row()]} = V_max"
-            return self._text[index.column()][index.row()]
-        if role == Qt.FontRole and index.row() == self._vmax_row:
-            font = QFont()
-            font.setBold(True)
-            return font
-        if role == ALIGN_ROLE:
+        # the view asks ~8 roles per visible cell on every redraw: one dict look-up first
+        kind = _ROLES.get(role)
+        if kind is None:
+            return None
+        r, c = index.row(), index.column()
+        if kind == 0:
+            if c == 0 and r == self._vmax_row:
+                return f"{self._text[0][r]} = V_max"
+            return self._text[c][r]
+        if kind == 1:
             return RIGHT
-        if role == FG:
+        if kind == 2:
             return GREY if self.stale else None
-        if role == BG:
-            return BAND if self._band[index.column()] else None
-        if role == TIP:
-            case, qty, _, _ = self._columns[index.column()]
-            return f"{case + ': ' if case else ''}{qty}"
-        return None
+        if kind == 3:
+            return BAND if self._band[c] else None
+        if kind == 4:
+            return _bold() if r == self._vmax_row else None
+        case, qty, _, _ = self._columns[c]
+        return f"{case + ': ' if case else ''}{qty}"
 
     def headerData(self, section, orientation, role=Qt.DisplayRole):
         if role == Qt.DisplayRole:
