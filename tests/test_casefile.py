@@ -130,3 +130,11 @@ def test_cross_field_checks():
     assert probs[0][0] == "wagon.axle_mass_t" and "less than the tare" in probs[0][2]
     probs = ykq_engine.validate(ykq_engine.paper_case().set("speed.first_kmh", 50.0))
     assert probs == [("speed.first_kmh", 50.0, "must not exceed V_max = 42.186 km/h")]
+
+
+def test_huge_integers_are_problems_not_crashes(tmp_path):
+    big = "1" + "0" * 400
+    lines = problems_of(tmp_path, f"[track]\nradius_m = {big}\n[contact.profile]\nname = 'p'\n"
+                                  f"lateral_mm = [-{big}, 0, 5]\ndelta_r_mm = [-1, 0, 1]\n")
+    assert lines == ["track.radius_m = 100000000000...(401 digits): must be a finite number",
+                     "contact.profile.lateral_mm = -inf: every point must be a finite number"]

@@ -81,13 +81,40 @@ def _typed(key: str, value, kind, problems) -> object:
             return value
         problems.append((key, value, "must be a text"))
     else:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
+        number = _as_float(value)
+        if number is None:
             problems.append((key, value, "must be a number"))
-        elif not math.isfinite(value):
-            problems.append((key, value, "must be a finite number"))
+        elif not math.isfinite(number):
+            problems.append((key, _short(value), "must be a finite number"))
         else:
-            return float(value)
+            return number
     return _MISSING
+
+
+def _as_float(value) -> float | None:
+    """A TOML number as a float (an integer too large for a float becomes inf); None if the
+    value is not a number."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    try:
+        return float(value)
+    except OverflowError:
+        return math.inf if value > 0 else -math.inf
+
+
+class _Shortened:
+    """Shown in a message in place of a value too long for one line (a 400-digit integer)."""
+
+    def __init__(self, text: str):
+        self.text = text
+
+    def __str__(self) -> str:
+        return self.text
+
+
+def _short(value):
+    text = str(value)
+    return value if len(text) <= 24 else _Shortened(f"{text[:12]}...({len(text)} digits)")
 
 
 def _section(name: str, cls, data, problems, prefix=None):
@@ -139,10 +166,11 @@ def _profile(data, problems) -> Profile | None:
     pts = []
     for k in ("lateral_mm", "delta_r_mm"):
         v = data[k]
-        if not isinstance(v, list) or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v):
-            problems.append((f"{key}.{k}", v, "must be a list of numbers"))
+        numbers = [_as_float(x) for x in v] if isinstance(v, list) else None
+        if numbers is None or any(x is None for x in numbers):
+            problems.append((f"{key}.{k}", _short(v), "must be a list of numbers"))
             return None
-        pts.append(tuple(float(x) for x in v))
+        pts.append(tuple(numbers))
     return Profile(name, pts[0], pts[1])
 
 

@@ -71,8 +71,8 @@ def loads(case: Case, d: Derived, f_cn_kN):
     return f_v_shown, f_v_eq, dq, d.wheel_load_kN + dq, d.wheel_load_kN - dq
 
 
-def model(case: Case, radius_m=None, overwidening_mm=None) -> equilibrium.Model:
-    d = derive(case)
+def model(case: Case, radius_m=None, overwidening_mm=None, derived: Derived | None = None) -> equilibrium.Model:
+    d = derive(case) if derived is None else derived
     t, w, c, meth = case.track, case.wagon, case.contact, case.method
     radius = t.radius_m if radius_m is None else radius_m
     s_mm = d.overwidening_mm if overwidening_mm is None else overwidening_mm
@@ -106,7 +106,7 @@ def _solve_grid(case: Case, d: Derived, couplings, speed_kmh, radius_m, cant_mm,
     m_tlc = np.array([c.moment_kNm for c in couplings], dtype=float)  # eq. (19)
     m_tlc = m_tlc.reshape((-1,) + (1,) * np.ndim(f_cn))
     eta = creep.load_offset_m(dq, d.wheel_load_kN, t.half_gauge_m)  # eq. (7)
-    mod = model(case, radius_m, s_mm)
+    mod = model(case, radius_m, s_mm, d)
     eq = equilibrium.solve(mod, f_cn + f_v_eq, m_tlc, q_e, q_i, eta)
     yq = equilibrium.derailment_quotient(eq.Y1_kN, q_e, q_i)
     return f_cn, f_v_shown, q_e, q_i, eq, yq
