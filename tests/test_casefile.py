@@ -138,3 +138,41 @@ def test_huge_integers_are_problems_not_crashes(tmp_path):
                                   f"lateral_mm = [-{big}, 0, 5]\ndelta_r_mm = [-1, 0, 1]\n")
     assert lines == ["track.radius_m = 100000000000...(401 digits): must be a finite number",
                      "contact.profile.lateral_mm = -inf: every point must be a finite number"]
+
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+_VALUES = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.floats(allow_nan=True) | st.text(max_size=5),
+    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=4), inner, max_size=3),
+    max_leaves=8)
+_SECTION_KEYS = {s: sorted(k.split(".", 1)[1] for k in ykq_engine.FIELDS if k.startswith(s + "."))
+                 for s in ("wagon", "track", "contact", "speed", "method", "coupling")}
+
+
+@st.composite
+def broken_case_dicts(draw):
+    data = {}
+    for section, keys in _SECTION_KEYS.items():
+        if draw(st.booleans()):
+            table = {k: draw(_VALUES) for k in draw(st.lists(st.sampled_from(keys), max_size=4))}
+            data[section] = [table] if section == "coupling" else table
+    if draw(st.booleans()):
+        data["contact"] = dict(data.get("contact", {}), profile=draw(_VALUES))
+    if draw(st.booleans()):
+        data["name"] = draw(_VALUES)
+    return data
+
+
+@settings(max_examples=150, deadline=None)
+@given(data=broken_case_dicts())
+def test_any_dict_gives_a_case_or_a_case_error(data):
+    """Whatever a TOML file holds, loading gives a valid case or CaseError lines: never another
+    exception, never a line without its key."""
+    try:
+        case = ykq_engine.case_from_dict(data)
+    except CaseError as exc:
+        assert exc.problems and all(isinstance(p[0], str) and p[0] for p in exc.problems)
+        assert str(exc).count("\n") == len(exc.problems) - 1
+    else:
+        assert ykq_engine.validate(case) == []
