@@ -102,7 +102,11 @@ class CaseDocument(QObject):
     # -- edits (each one undoable) --------------------------------------------------------
     def edit(self, key: str, value, stepped: bool = False) -> bool:
         """Set one field (``track.radius_m``, ``coupling[2].force_kN``). Returns whether the
-        case changed."""
+        case changed. A coupling key beyond the case's couplings (a late commit from a removed
+        row) changes nothing."""
+        ck = parse_coupling_key(key)
+        if ck is not None and not 0 <= ck[0] < len(self.case.couplings):
+            return False
         if get_value(self.case, key) == value and type(get_value(self.case, key)) is type(value):
             return False
         new = with_value(self.case, key, value)

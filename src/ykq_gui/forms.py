@@ -9,7 +9,7 @@ import math
 
 import pyqtgraph as pg
 from PySide6.QtCore import Qt, Signal
-from PySide6.QtWidgets import (QCheckBox, QComboBox, QFileDialog, QFormLayout, QFrame, QGridLayout,
+from PySide6.QtWidgets import (QApplication, QCheckBox, QComboBox, QFileDialog, QFormLayout, QFrame, QGridLayout,
                                QGroupBox, QHBoxLayout, QLabel, QLineEdit, QPushButton, QScrollArea,
                                QSizePolicy, QTabWidget, QVBoxLayout, QWidget)
 
@@ -320,6 +320,16 @@ class CouplingPanel(QWidget):
 
     def show_couplings(self, couplings) -> None:
         if len(self.rows) != len(couplings):
+            # a focused editor in a row about to go would commit on focus out, into the new case
+            focus = QApplication.focusWidget()
+            focused_row = next((r for r in self.rows if focus is not None and r.isAncestorOf(focus)), None)
+            refocus = focus.objectName() if focused_row is not None else None
+            if focused_row is not None:
+                focus.blockSignals(True)
+                try:
+                    focus.clearFocus()
+                finally:
+                    focus.blockSignals(False)
             for r in self.rows:
                 self.rows_box.removeWidget(r)
                 r.hide()
@@ -330,6 +340,9 @@ class CouplingPanel(QWidget):
                 r = CouplingRow(self.forms, i)
                 self.rows_box.addWidget(r)
                 self.rows.append(r)
+            if refocus is not None:
+                again = next((w for r in self.rows for w in r.findChildren(QWidget, refocus)), None)
+                (again if again is not None and again.isEnabled() else self.add_preset).setFocus()
         for r, c in zip(self.rows, couplings):
             r.show_case(c)
             r.remove.setEnabled(len(couplings) > 1)
@@ -408,8 +421,11 @@ class CaseForms(QTabWidget):
             self.addTab(_scrolled(panel), title)
         self._case = None
         self._marked = True
+        self._refreshing = False
 
     def edit(self, key: str, value, stepped: bool = False) -> None:
+        if self._refreshing:
+            return  # a widget committing while the forms show another case (focus out of a removed row)
         self.edited.emit(key, value, bool(stepped))
 
     def load_profile(self, path: str) -> None:
@@ -422,6 +438,13 @@ class CaseForms(QTabWidget):
 
     def refresh(self, case, derived) -> None:
         """Show ``case`` in every widget (no edit signals); ``derived`` may be None."""
+        self._refreshing = True
+        try:
+            self._refresh(case, derived)
+        finally:
+            self._refreshing = False
+
+    def _refresh(self, case, derived) -> None:
         self._case = case
         for key, spin in self.spins.items():
             spin.show_value(case.get(key))

@@ -56,3 +56,28 @@ def assert_table_equal(win, result):
 
 def engine(case):
     return ykq_engine.sweep(case)
+
+
+def type_label(qtbot, win, name, text):
+    """Replace the text of the line edit ``name`` by typing, then Enter."""
+    from PySide6.QtWidgets import QLineEdit
+    edit = widget(win, name, QLineEdit)
+    edit.selectAll()
+    qtbot.keyClicks(edit, text)
+    qtbot.keyClick(edit, Qt.Key_Return)
+    assert win.wait_for_result()
+    return edit
+
+
+def focus(qtbot, win, name, cls=None):
+    """Give the widget ``name`` the keyboard focus, as a click would (its tab shown first)."""
+    w = widget(win, name, cls)
+    win.activateWindow()
+    qtbot.waitUntil(win.isActiveWindow)
+    forms = win.forms
+    for i in range(forms.count()):
+        if forms.widget(i).isAncestorOf(w):
+            forms.setCurrentIndex(i)
+    w.setFocus()
+    qtbot.waitUntil(w.hasFocus)
+    return w
