@@ -202,8 +202,19 @@ class MainWindow(QMainWindow):
         self.setWindowTitle(f"{name}[*] \u2014 ykq")
         self.setWindowModified(self.doc.modified)
 
+    def _commit_pending(self, keep_focus: bool = False) -> None:
+        """Commit what is typed but not yet committed in the focused form field (spin boxes
+        commit on Enter or focus out): the field loses the focus, which commits it."""
+        w = QApplication.focusWidget()
+        if w is None or not self.forms.isAncestorOf(w):
+            return
+        w.clearFocus()
+        if keep_focus and w.isVisible() and w.isEnabled():
+            w.setFocus()
+
     def maybe_save(self) -> bool:
         """True when it is fine to drop the current case (saved, discarded, or unchanged)."""
+        self._commit_pending()
         if not self.doc.modified:
             return True
         answer = QMessageBox.question(
@@ -236,11 +247,13 @@ class MainWindow(QMainWindow):
         return True
 
     def save(self) -> bool:
+        self._commit_pending(keep_focus=True)
         if self.doc.path is None:
             return self.save_as()
         return self._write(self.doc.path)
 
     def save_as(self, path=None) -> bool:
+        self._commit_pending(keep_focus=True)
         if path is None:
             start = str(self.doc.path) if self.doc.path else str(Path(self._last_dir()) / "case.toml")
             path, _ = QFileDialog.getSaveFileName(self, "Save case", start, FILE_FILTER)
@@ -273,6 +286,7 @@ class MainWindow(QMainWindow):
 
     def export_plot(self, which: str, path=None) -> bool:
         import pyqtgraph.exporters as exporters
+        self._commit_pending(keep_focus=True)
         plot = self.plots.y1 if which == "Y1" else self.plots.yq
         if path is None:
             base = "Y1" if which == "Y1" else "YQ"
@@ -323,6 +337,7 @@ class MainWindow(QMainWindow):
             painter.end()
 
     def export_excel(self, path=None) -> bool:
+        self._commit_pending(keep_focus=True)
         if self.result is None or self.problems or self.error:
             QMessageBox.warning(self, "Export Excel", "The case has problems; correct them before exporting.")
             return False

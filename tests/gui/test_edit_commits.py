@@ -52,3 +52,62 @@ def test_edit_of_a_coupling_beyond_the_case_is_ignored(window):
     assert window.doc.edit("coupling[9].label", "x") is False
     assert window.doc.edit("coupling[5].force_kN", 10.0) is False
     assert window.doc.undo_stack.count() == 0
+
+
+def _type_without_enter(qtbot, window, name, text):
+    spin = focus(qtbot, window, name, QAbstractSpinBox)
+    spin.lineEdit().selectAll()
+    qtbot.keyClicks(spin.lineEdit(), text)
+    return spin
+
+
+def test_save_writes_the_value_typed_without_enter(window, qtbot, tmp_path):
+    path = tmp_path / "typed.toml"
+    assert window.save_as(path)
+    _type_without_enter(qtbot, window, "track.radius_m", "250")
+    assert window.doc.case.track.radius_m == 150.0  # not committed yet (no keyboard tracking)
+    assert window.save()
+    assert ykq_engine.load_case(path).track.radius_m == 250.0
+    assert window.doc.case.track.radius_m == 250.0 and not window.doc.modified
+    assert not window.isWindowModified()
+
+
+def test_save_as_writes_the_label_typed_without_enter(window, qtbot, tmp_path):
+    edit = focus(qtbot, window, "coupling[3].label", QLineEdit)
+    edit.selectAll()
+    qtbot.keyClicks(edit, "typed name")
+    path = tmp_path / "label.toml"
+    assert window.save_as(path)
+    assert ykq_engine.load_case(path).couplings[2].label == "typed name"
+
+
+def test_new_open_and_close_ask_about_a_value_typed_without_enter(window, qtbot, tmp_path, monkeypatch):
+    path = tmp_path / "other.toml"
+    ykq_engine.save_case(ykq_engine.paper_case().set("track.radius_m", 180.0), path)
+    asked = []
+    monkeypatch.setattr(QMessageBox, "question", staticmethod(lambda *a, **k: asked.append(a) or QMessageBox.Cancel))
+    _type_without_enter(qtbot, window, "wagon.tare_t", "14")
+    assert window.new_case() is False and len(asked) == 1
+    assert window.doc.case.wagon.tare_t == 14.0 and window.doc.modified
+    window.undo_action.trigger()
+    _type_without_enter(qtbot, window, "wagon.tare_t", "15")
+    assert window.open_file(path) is False and len(asked) == 2
+    assert window.doc.case.wagon.tare_t == 15.0
+    window.undo_action.trigger()
+    assert not window.doc.modified
+    _type_without_enter(qtbot, window, "wagon.tare_t", "16")
+    assert window.close() is False and len(asked) == 3
+    assert window.doc.case.wagon.tare_t == 16.0
+
+
+def test_open_with_typed_label_asks_to_save_it_first(window, qtbot, tmp_path, monkeypatch):
+    path = tmp_path / "three.toml"
+    three = ykq_engine.Case(couplings=ykq_engine.paper_case().couplings[:3])
+    ykq_engine.save_case(three, path)
+    edit = focus(qtbot, window, "coupling[2].label", QLineEdit)
+    qtbot.keyClicks(edit, " typed")
+    asked = []
+    monkeypatch.setattr(QMessageBox, "question", staticmethod(lambda *a, **k: asked.append(a) or QMessageBox.Cancel))
+    assert window.open_file(path) is False
+    assert len(asked) == 1
+    assert window.doc.case.couplings[1].label.endswith(" typed") and window.doc.path is None
