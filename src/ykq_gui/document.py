@@ -78,6 +78,7 @@ class CaseCommand(QUndoCommand):
         if not isinstance(other, CaseCommand) or self.merge_key is None or other.merge_key != self.merge_key:
             return False
         self.new = other.new
+        self.setObsolete(self.new == self.old)  # steps that cancel out: no command, not modified
         return True
 
     def redo(self) -> None:

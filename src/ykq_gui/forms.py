@@ -265,6 +265,9 @@ class CouplingRow(QGroupBox):
         return lab
 
     def _label_done(self) -> None:
+        if not self.label.isModified():
+            return  # Return or focus out without typing: nothing to commit (not even a strip)
+        self.label.setModified(False)
         text = self.label.text().strip()
         self.forms.edit(f"coupling[{self.index + 1}].label", text, False)
 

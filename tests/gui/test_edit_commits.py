@@ -111,3 +111,26 @@ def test_open_with_typed_label_asks_to_save_it_first(window, qtbot, tmp_path, mo
     assert window.open_file(path) is False
     assert len(asked) == 1
     assert window.doc.case.couplings[1].label.endswith(" typed") and window.doc.path is None
+
+
+def test_enter_in_an_untouched_label_is_no_edit(window, qtbot):
+    padded = ykq_engine.paper_case().set_coupling(1, label="  padded name ")
+    window.doc.reset(padded)
+    assert window.wait_for_result()
+    edit = focus(qtbot, window, "coupling[2].label", QLineEdit)
+    qtbot.keyClick(edit, Qt.Key_Return)
+    edit.clearFocus()
+    assert window.doc.case == padded and not window.doc.modified
+    assert window.doc.undo_stack.count() == 0
+    type_label(qtbot, window, "coupling[2].label", "new name")  # a real edit still commits
+    assert window.doc.case.couplings[1].label == "new name" and window.doc.modified
+
+
+def test_steps_that_cancel_out_leave_the_document_unmodified(window):
+    spin = widget(window, "track.radius_m", QAbstractSpinBox)
+    spin.stepBy(1)
+    assert window.doc.case.track.radius_m == 160.0 and window.doc.modified
+    spin.stepBy(-1)
+    assert window.doc.case == ykq_engine.paper_case()
+    assert not window.doc.modified and not window.isWindowModified()
+    assert window.doc.undo_stack.count() == 0

@@ -11,7 +11,7 @@ import ykq_engine
 from ykq_engine import FIELDS
 from ykq_engine.case import format_problem
 
-from .helpers import assert_plots_equal, assert_table_equal, engine, type_value, widget
+from .helpers import assert_plots_equal, assert_table_equal, engine, type_label, type_value, widget
 
 
 def test_opens_on_paper_case_with_the_engines_curves(window):
@@ -121,8 +121,7 @@ def test_spin_steps_of_one_field_merge_into_one_command(window):
 def test_save_then_open_round_trips(window, qtbot, tmp_path):
     type_value(qtbot, window, "track.radius_m", 200)
     type_value(qtbot, window, "coupling[2].bg_m", 0.55)
-    widget(window, "coupling[3].label", QLineEdit).setText("my case")
-    widget(window, "coupling[3].label", QLineEdit).editingFinished.emit()
+    type_label(qtbot, window, "coupling[3].label", "my case")
     edited = window.doc.case
     path = tmp_path / "case.toml"
     assert window.save_as(path)
@@ -199,10 +198,7 @@ def test_add_disable_rename_remove_coupling_cases(window, qtbot):
     assert [c.case_number for c in window.plots.curves_y1] == [1, 2, 4, 5]
     assert_plots_equal(window, engine(window.doc.case))
     np.testing.assert_allclose(window.plots.curves_y1[3].getData()[1], window.plots.curves_y1[2].getData()[1])
-    edit = widget(window, "coupling[5].label", QLineEdit)
-    edit.setText("copy of (4)")
-    edit.editingFinished.emit()
-    assert window.wait_for_result()
+    type_label(qtbot, window, "coupling[5].label", "copy of (4)")
     assert "copy of (4)" in window.plots.caption.text()
     widget(window, "coupling[5].remove").click()
     assert window.wait_for_result()
