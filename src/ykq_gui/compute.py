@@ -1,6 +1,7 @@
 """Recomputation off the edit path: rapid edits coalesce into one sweep (a 0-ms single-shot
-timer); a sweep that took longer than ``THREAD_THRESHOLD_S`` last time runs in the thread pool
-and results of superseded cases are dropped."""
+timer); a sweep that took longer than ``THREAD_THRESHOLD_S`` last time runs in a private thread
+pool, one job at a time: requests made while a job runs wait, and when it ends only the newest
+case is computed next. Results of superseded cases are dropped."""
 
 from __future__ import annotations
 
@@ -37,7 +38,10 @@ class _Job(QRunnable):
     def run(self) -> None:
         t0 = time.perf_counter()
         out = run_sweep(self.case)
-        self.signals.done.emit(self.generation, out, time.perf_counter() - t0)
+        try:
+            self.signals.done.emit(self.generation, out, time.perf_counter() - t0)
+        except RuntimeError:
+            pass  # the window (and the signal source) went away while the sweep ran
 
 
 class Computer(QObject):
@@ -60,7 +64,9 @@ class Computer(QObject):
         self._timer.timeout.connect(self._run)
         self._signals = _Signals(self)
         self._signals.done.connect(self._done)
-        self.pool = QThreadPool.globalInstance()
+        self.pool = QThreadPool(self)
+        self.pool.setMaxThreadCount(1)
+        self._in_flight: int | None = None  # generation of the job running in the pool
 
     def request(self, case) -> None:
         """Ask for a sweep of ``case``; several requests before the event loop runs give one."""
@@ -75,6 +81,9 @@ class Computer(QObject):
     def _run(self) -> None:
         gen, case = self.generation, self._case
         if self.last_duration_s > self.threshold_s:
+            if self._in_flight is not None:
+                return  # started for the newest case when the running job ends (_done)
+            self._in_flight = gen
             self.threaded_runs += 1
             self._cases[gen] = case
             self.pool.start(_Job(gen, case, self._signals))
@@ -87,9 +96,20 @@ class Computer(QObject):
     def _done(self, gen: int, out, duration: float) -> None:
         case = self._cases.pop(gen, None)
         self.last_duration_s = duration
+        if self._in_flight == gen:
+            self._in_flight = None
         if gen != self.generation:
-            return  # stale: a newer edit is on its way
+            # stale: drop it; compute the newest case unless its request is still queued
+            if self.completed < self.generation and self._in_flight is None and not self._timer.isActive():
+                self._run()
+            return
         self._deliver(gen, case, out)
+
+    def shutdown(self, timeout_ms: int = 30000) -> None:
+        """Drop queued jobs and wait for the running one (before the window goes)."""
+        self._timer.stop()
+        self.pool.clear()
+        self.pool.waitForDone(timeout_ms)
 
     def _deliver(self, gen: int, case, out) -> None:
         self.completed = gen

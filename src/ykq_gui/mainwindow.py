@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from PySide6.QtCore import QByteArray, QSaveFile, Qt, QTimer
+from PySide6.QtCore import QByteArray, QDeadlineTimer, QEventLoop, QSaveFile, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import (QSizePolicy, QApplication, QFileDialog, QLabel, QMainWindow, QMessageBox, QSplitter,
                                QVBoxLayout, QWidget)
@@ -188,12 +188,20 @@ class MainWindow(QMainWindow):
         self.statusBar().showMessage(lines[0] + ("  (plots show the last valid result)" if self.result else ""))
 
     def wait_for_result(self, timeout_ms: int = 5000) -> bool:
-        """Process events until the newest requested sweep has been shown (tests, scripts)."""
-        from PySide6.QtCore import QDeadlineTimer
+        """Process events until the newest requested sweep has been shown (tests, scripts).
+        Sleeps in a local event loop between events (no busy loop)."""
         deadline = QDeadlineTimer(timeout_ms)
-        app = QApplication.instance()
         while self.computer.busy and not deadline.hasExpired():
-            app.processEvents()
+            loop = QEventLoop()
+            timer = QTimer(loop)
+            timer.setSingleShot(True)
+            timer.timeout.connect(loop.quit)
+            timer.start(max(1, min(50, deadline.remainingTime())))
+            self.computer.finished.connect(loop.quit)
+            try:
+                loop.exec()
+            finally:
+                self.computer.finished.disconnect(loop.quit)
         return not self.computer.busy
 
     # -- files --------------------------------------------------------------------------------
@@ -425,4 +433,5 @@ class MainWindow(QMainWindow):
             event.ignore()
             return
         self.save_settings()
+        self.computer.shutdown()  # no sweep left running into a deleted window
         event.accept()
