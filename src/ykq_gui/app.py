@@ -59,10 +59,11 @@ def create_window(case=None):
 def load_start_case(path: str):
     """(case or None, message or None) for a case file named on the command line."""
     import ykq_engine
+    from .mainwindow import open_error_text
     try:
         return ykq_engine.load_case(path), None
-    except ykq_engine.CaseError as exc:
-        return None, f"ykq: cannot open {path}:\n{exc}\nOpening the paper's case instead."
+    except (ValueError, OSError) as exc:  # CaseError is a ValueError
+        return None, f"ykq: cannot open {open_error_text(path, exc)}\nOpening the paper's case instead."
 
 
 def main(argv=None) -> int:

@@ -15,7 +15,7 @@ from PySide6.QtWidgets import (QSizePolicy, QApplication, QFileDialog, QLabel, Q
                                QVBoxLayout, QWidget)
 
 import ykq_engine
-from ykq_engine import Case, CaseError
+from ykq_engine import Case
 from ykq_engine.case import format_problem
 
 from . import settings as app_settings
@@ -26,6 +26,13 @@ from .plots import ResultPlots
 from .results_table import ResultsTable
 
 MAX_RECENT = 8
+
+
+def open_error_text(path, exc) -> str:
+    """The reason a case file cannot be opened, naming the file once."""
+    text = str(exc) or type(exc).__name__
+    return text if str(path) in text else f"{path}:\n{text}"
+
 FILE_FILTER = "ykq case files (*.toml);;All files (*)"
 
 STYLE = """
@@ -239,19 +246,25 @@ class MainWindow(QMainWindow):
         return True
 
     def open_file(self, path=None) -> bool:
-        if not self.maybe_save():
-            return False
+        """Read the case first; only a case that could be read replaces the current one (after
+        the unsaved-changes prompt). A recent file that is gone leaves the recent list."""
+        self._commit_pending()
         if path is None:
             path, _ = QFileDialog.getOpenFileName(self, "Open case", self._last_dir(), FILE_FILTER)
             if not path:
                 return False
+        path = Path(path)
         try:
             case = ykq_engine.load_case(path)
-        except CaseError as exc:
-            QMessageBox.warning(self, "Cannot open the case", f"{path}:\n{exc}")
+        except (ValueError, OSError) as exc:  # CaseError is a ValueError; anything else read-related too
+            if not path.is_file():
+                self._remove_recent(path)
+            QMessageBox.warning(self, "Cannot open the case", open_error_text(path, exc))
             return False
-        self.doc.reset(case, Path(path))
-        self._add_recent(Path(path))
+        if not self.maybe_save():
+            return False
+        self.doc.reset(case, path)
+        self._add_recent(path)
         return True
 
     def save(self) -> bool:
@@ -386,6 +399,13 @@ class MainWindow(QMainWindow):
         s.setValue("recentFiles", files[:MAX_RECENT])
         s.setValue("lastDir", str(Path(p).parent))
         self._rebuild_recent()
+
+    def _remove_recent(self, path: Path) -> None:
+        p = str(Path(path).resolve())
+        files = self.recent_files()
+        if p in files:
+            app_settings.settings().setValue("recentFiles", [f for f in files if f != p])
+            self._rebuild_recent()
 
     def _rebuild_recent(self) -> None:
         self.recent_menu.clear()

@@ -129,10 +129,14 @@ def test_save_then_open_round_trips(window, qtbot, tmp_path):
     assert ykq_engine.load_case(path) == edited
     assert window.new_case()  # not modified: no prompt
     assert window.doc.case == ykq_engine.Case()
+    assert window.doc.undo_stack.count() == 0  # a new document has no history
     assert window.wait_for_result()
+    type_value(qtbot, window, "wagon.tare_t", 14)
+    window.doc.undo_stack.setClean()
     assert window.open_file(path)
     assert window.wait_for_result()
     assert window.doc.case == edited
+    assert window.doc.undo_stack.count() == 0 and not window.undo_action.isEnabled()
     assert window.doc.path == path
     assert_plots_equal(window, engine(edited))
     assert window.table.model.headerData(11, 1) and "my case" in window.table.model.as_tsv().splitlines()[0]
@@ -215,11 +219,13 @@ def test_close_with_unsaved_changes_prompts(window, qtbot, monkeypatch, tmp_path
             return value
         return question
 
+    other = tmp_path / "x.toml"
+    ykq_engine.save_case(ykq_engine.Case(), other)
     type_value(qtbot, window, "track.radius_m", 260)
     monkeypatch.setattr(QMessageBox, "question", staticmethod(answer(QMessageBox.Cancel)))
     assert window.close() is False
     assert window.isVisible() and len(asked) == 1 and "unsaved" in asked[0]
-    assert window.new_case() is False and window.open_file(tmp_path / "x.toml") is False
+    assert window.new_case() is False and window.open_file(other) is False
     assert window.doc.case.track.radius_m == 260.0 and len(asked) == 3
     monkeypatch.setattr(QMessageBox, "question", staticmethod(answer(QMessageBox.Discard)))
     assert window.close() is True
