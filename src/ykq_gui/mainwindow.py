@@ -28,6 +28,13 @@ from .results_table import ResultsTable
 MAX_RECENT = 8
 
 
+def _mtime_ns(path) -> int | None:
+    try:
+        return Path(path).stat().st_mtime_ns
+    except OSError:
+        return None
+
+
 def open_error_text(path, exc) -> str:
     """The reason a case file cannot be opened, naming the file once."""
     text = str(exc) or type(exc).__name__
@@ -308,6 +315,10 @@ class MainWindow(QMainWindow):
     def export_plot(self, which: str, path=None) -> bool:
         import pyqtgraph.exporters as exporters
         self._commit_pending(keep_focus=True)
+        if not self._result_is_current():
+            QMessageBox.warning(self, "Export plot", "The plots show the last valid result, not this case; "
+                                "correct its problems before exporting.")
+            return False
         plot = self.plots.y1 if which == "Y1" else self.plots.yq
         if path is None:
             base = "Y1" if which == "Y1" else "YQ"
@@ -319,6 +330,7 @@ class MainWindow(QMainWindow):
             if not Path(path).suffix:
                 path += ".svg" if "svg" in chosen.lower() else ".png"
         path = str(path)
+        before = _mtime_ns(path)
         try:
             if path.lower().endswith(".svg"):
                 try:
@@ -329,11 +341,13 @@ class MainWindow(QMainWindow):
             else:
                 ex = exporters.ImageExporter(plot.getPlotItem())
                 ex.parameters()["width"] = max(1600, int(plot.width() * 2))
-                ex.export(path)
+                if ex.export(path) is False:  # QImage.save failed: an old file may still be there
+                    raise OSError("the image could not be saved")
         except Exception as exc:  # exporter failures: disk, format
             QMessageBox.critical(self, "Export plot", f"Cannot write {path}: {exc}")
             return False
-        if not Path(path).is_file():
+        after = _mtime_ns(path)
+        if after is None or after == before:  # not written (an old file is not an export)
             QMessageBox.critical(self, "Export plot", f"Cannot write {path}")
             return False
         self.statusBar().showMessage(f"Exported {path}", 5000)
@@ -357,9 +371,15 @@ class MainWindow(QMainWindow):
         finally:
             painter.end()
 
+    def _result_is_current(self) -> bool:
+        """Wait for the pending sweep; True when the shown result is the current case's."""
+        self.wait_for_result()
+        return (self.result is not None and not self.problems and not self.error
+                and self.result.case == self.doc.case)
+
     def export_excel(self, path=None) -> bool:
         self._commit_pending(keep_focus=True)
-        if self.result is None or self.problems or self.error:
+        if not self._result_is_current():
             QMessageBox.warning(self, "Export Excel", "The case has problems; correct them before exporting.")
             return False
         if path is None:

@@ -130,3 +130,47 @@ def test_undo_of_remove_coupling_brings_the_row_back(window):
     assert widget(window, "coupling[4].force_kN").value() == 200.0
     assert_plots_equal(window, engine(ykq_engine.paper_case()))
     assert not window.doc.modified
+
+
+def _fake_report(monkeypatch):
+    import sys
+    import types
+    calls = []
+    fake = types.ModuleType("ykq_engine.report")
+    fake.write_workbook = lambda result, path, case_file=None: calls.append((result, path, case_file)) or path
+    monkeypatch.setitem(sys.modules, "ykq_engine.report", fake)
+    monkeypatch.setattr(ykq_engine, "report", fake, raising=False)
+    return calls
+
+
+def test_excel_export_right_after_new_and_open_writes_the_new_cases_results(window, tmp_path, monkeypatch):
+    calls = _fake_report(monkeypatch)
+    assert window.new_case()  # its sweep is still pending
+    assert window.export_excel(tmp_path / "new.xlsx")
+    assert calls[-1][0].case == ykq_engine.Case() == window.doc.case
+    path = tmp_path / "r180.toml"
+    ykq_engine.save_case(ykq_engine.paper_case().set("track.radius_m", 180.0), path)
+    assert window.open_file(path)
+    assert window.export_excel(tmp_path / "r180.xlsx")
+    result, _, case_file = calls[-1]
+    assert result.case == ykq_engine.load_case(path) and case_file == path
+
+
+def test_exports_refuse_a_stale_result(window, qtbot, tmp_path, monkeypatch):
+    calls = _fake_report(monkeypatch)
+    warnings = _record(monkeypatch, "warning")
+    type_value(qtbot, window, "wagon.tare_t", 2)  # invalid: the plots keep the last valid result
+    assert window.export_excel(tmp_path / "x.xlsx") is False
+    assert window.export_plot("Y1", tmp_path / "y1.png") is False
+    assert not calls and not (tmp_path / "y1.png").exists() and len(warnings) == 2
+
+
+def test_plot_export_that_fails_over_an_old_file_is_reported(window, tmp_path, monkeypatch):
+    import pyqtgraph.exporters as exporters
+    png = tmp_path / "y1.png"
+    png.write_bytes(b"old")
+    errors = _record(monkeypatch, "critical")
+    monkeypatch.setattr(exporters.ImageExporter, "export", lambda self, fileName=None, **k: False)
+    assert window.export_plot("Y1", png) is False
+    assert len(errors) == 1 and str(png) in errors[0][1]
+    assert png.read_bytes() == b"old"
