@@ -7,9 +7,9 @@
 """
 
 
-def create_window(case=None):
+def create_window(case=None, path=None):
     from .app import create_window as _create
-    return _create(case)
+    return _create(case, path)
 
 
 def main(argv=None) -> int:

@@ -43,13 +43,13 @@ def window_icon() -> QIcon | None:
         return None
 
 
-def create_window(case=None):
-    """The main window on ``case`` (default: the paper's case), shown nowhere yet; the event
-    loop is not started. The first sweep is pending: call ``window.wait_for_result()`` or run
-    the event loop."""
+def create_window(case=None, path=None):
+    """The main window on ``case`` (default: the paper's case) read from ``path`` (or None),
+    shown nowhere yet; the event loop is not started. The first sweep is pending: call
+    ``window.wait_for_result()`` or run the event loop."""
     application()
     from .mainwindow import MainWindow
-    win = MainWindow(case)
+    win = MainWindow(case, path)
     icon = window_icon()
     if icon is not None:
         win.setWindowIcon(icon)
@@ -70,7 +70,7 @@ def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if "--self-test" in argv:
         from . import selftest
-        return int(selftest.main() or 0)
+        return int(selftest.main(argv) or 0)
     parser = argparse.ArgumentParser(prog="ykq", description="Guiding force Y and Y/Q of a two-axle wagon "
                                      "in a curve, with the buffing/draw-gear moment.")
     parser.add_argument("case", nargs="?", help="a case file (TOML) to open")
@@ -80,11 +80,7 @@ def main(argv=None) -> int:
     case, message = (None, None)
     if args.case:
         case, message = load_start_case(args.case)
-    win = create_window(case)
-    if case is not None:
-        from pathlib import Path
-        win.doc.reset(case, Path(args.case))
-        win._add_recent(Path(args.case))
+    win = create_window(case, args.case if case is not None else None)
     win.show()
     if message:
         print(message, file=sys.stderr)

@@ -50,11 +50,14 @@ QLabel#problems { color: #b71c1c; }
 
 
 class MainWindow(QMainWindow):
-    def __init__(self, case: Case | None = None, parent=None):
+    def __init__(self, case: Case | None = None, path=None, parent=None):
+        """The window on ``case`` (default: the paper's case); ``path`` is the file it was read
+        from (title, Save, recent files)."""
         super().__init__(parent)
         self.setObjectName("ykq.main")
         self.setStyleSheet(STYLE)
         self.doc = CaseDocument(case if case is not None else ykq_engine.paper_case(), self)
+        self.doc.path = Path(path) if path is not None else None
         self.result = None  # last valid SweepResult
         self.problems: list = []
         self.error: str | None = None
@@ -102,6 +105,8 @@ class MainWindow(QMainWindow):
         self.doc.undo_stack.cleanChanged.connect(self._update_title)
 
         self._build_menus()
+        if self.doc.path is not None:
+            self._add_recent(self.doc.path)
         self.statusBar().showMessage("Ready")
         self._restore_settings()
         self._case_changed()
@@ -160,8 +165,7 @@ class MainWindow(QMainWindow):
             self.forms.refresh(self.doc.case, self._derive(self.doc.case))
             self.statusBar().showMessage("A coupling case needs a name", 5000)
             return
-        if not self.doc.edit(key, value, stepped):
-            return
+        self.doc.edit(key, value, stepped)
 
     @staticmethod
     def _derive(case):
@@ -450,8 +454,7 @@ class MainWindow(QMainWindow):
             if st is not None:
                 split.restoreState(st)
         if s.value("window/splitter.main") is None:
-            QTimer.singleShot(0, self._default_split)
-            self._default_split()
+            QTimer.singleShot(0, self._default_split)  # once the caller has sized the window
 
     def _default_split(self) -> None:
         w = max(self.width(), 800)

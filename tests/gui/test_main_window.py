@@ -398,23 +398,34 @@ def test_bad_case_file_on_the_command_line_names_the_problem_then_opens_the_pape
 def test_case_file_on_the_command_line_is_opened(tmp_path, monkeypatch, qapp):
     from PySide6.QtWidgets import QApplication, QMainWindow
     from ykq_gui import app
+    from ykq_gui.forms import CaseForms
     case = ykq_engine.paper_case().set("track.radius_m", 180.0)
     path = tmp_path / "c.toml"
     ykq_engine.save_case(case, path)
+    refreshed = []
+    real_refresh = CaseForms.refresh
+    monkeypatch.setattr(CaseForms, "refresh", lambda self, c, d: refreshed.append(c) or real_refresh(self, c, d))
     opened = []
     monkeypatch.setattr(QApplication, "exec", lambda self: opened.extend(
         w for w in QApplication.topLevelWidgets() if isinstance(w, QMainWindow) and w.isVisible()) or 0)
     assert app.main([str(path)]) == 0
     win = [w for w in opened if w.doc.path == path][0]
     assert win.doc.case == case and not win.doc.modified
+    assert refreshed == [case]  # the window is built on the file's case once, not reset again
+    assert win.doc.undo_stack.count() == 0 and path.name in win.windowTitle()
+    assert win.recent_files() == [str(path.resolve())]
+    assert win.wait_for_result() and win.result.case == case
     win.close()
 
 
 def test_self_test_is_dispatched_lazily(monkeypatch):
     import ykq_gui.selftest
     from ykq_gui import app
-    monkeypatch.setattr(ykq_gui.selftest, "main", lambda *a, **k: 3)
+    seen = []
+    monkeypatch.setattr(ykq_gui.selftest, "main", lambda argv=None: seen.append(argv) or 3)
     assert app.main(["--self-test"]) == 3
+    assert app.main(["--self-test", "--self-test-dir", "/tmp/x"]) == 3
+    assert seen == [["--self-test"], ["--self-test", "--self-test-dir", "/tmp/x"]]
 
 
 def test_vmax_row_and_axis_are_labelled(window):
