@@ -41,24 +41,22 @@ def with_value(case: Case, key: str, value) -> Case:
     if ck is None:
         return case.set(key, value)
     i, name = ck
-    c = replace(case.couplings[i], **{name: value})
+    new = case.set_coupling(i, **{name: value})
     if name in ("compression_mm", "force_kN", "bg_m"):
+        c = new.couplings[i]
         p = PRESETS.get(c.preset)
         if p is None or (c.compression_mm, c.force_kN, c.bg_m) != (p.compression_mm, p.force_kN, p.bg_m):
-            c = replace(c, preset="custom")
-    cs = list(case.couplings)
-    cs[i] = c
-    return replace(case, couplings=tuple(cs))
+            new = new.set_coupling(i, preset="custom")
+    return new
 
 
 def with_preset(case: Case, index: int, preset_key: str) -> Case:
     """Coupling ``index`` (0-based) takes C_T, F_TLC and BG of a preset; a label that was a
     preset's default label follows the preset."""
     old = case.couplings[index]
-    p = PRESETS[preset_key]
     default_labels = {q.label for q in PRESETS.values()}
-    new_label = p.label if (old.label in default_labels or not old.label.strip()) else old.label
-    c = CouplingCase(new_label, old.enabled, p.key, p.compression_mm, p.force_kN, p.bg_m)
+    keep = old.label if old.label.strip() and old.label not in default_labels else None
+    c = CouplingCase.from_preset(preset_key, keep, old.enabled)
     cs = list(case.couplings)
     cs[index] = c
     return replace(case, couplings=tuple(cs))
