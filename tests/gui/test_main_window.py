@@ -4,12 +4,13 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from PySide6.QtCore import Qt
 from PySide6.QtGui import QGuiApplication
 from PySide6.QtWidgets import QAbstractSpinBox, QCheckBox, QComboBox, QLineEdit, QMessageBox
 
 import ykq_engine
 from ykq_engine import FIELDS
-from ykq_engine.case import format_problem
+from ykq_engine.case import RADIUS_MAX_WITH_EXPLICIT_S_M, format_problem
 
 from .helpers import assert_plots_equal, assert_table_equal, engine, type_label, type_value, widget
 
@@ -50,7 +51,8 @@ def test_every_field_widget_carries_its_spec(window):
             continue
         spin = widget(window, key, QAbstractSpinBox)
         assert spin.minimum() == spec.minimum
-        assert spin.maximum() >= spec.maximum
+        # R may go above FIELDS' maximum when S is given explicitly (the engine allows it then)
+        assert spin.maximum() == (RADIUS_MAX_WITH_EXPLICIT_S_M if key == "track.radius_m" else spec.maximum)
         assert spec.meaning[1:40] in spin.toolTip()
         if spec.unit not in ("", "-"):
             assert spin.suffix().strip() == spec.unit.replace("m2", "m\u00b2").replace("t2", "t\u00b2")
@@ -58,6 +60,12 @@ def test_every_field_widget_carries_its_spec(window):
                                              if key == "track.cant_mm" else
                                              ykq_engine.derive(window.doc.case).overwidening_mm
                                              if key == "track.overwidening_mm" else window.doc.case.get(key))
+    for n in range(1, len(window.doc.case.couplings) + 1):
+        for name in ("compression_mm", "force_kN", "bg_m"):
+            spec = FIELDS[f"coupling.{name}"]
+            spin = widget(window, f"coupling[{n}].{name}", QAbstractSpinBox)
+            assert (spin.minimum(), spin.maximum()) == (spec.minimum, spec.maximum)
+            assert spin.value() == getattr(window.doc.case.couplings[n - 1], name)
     for key in ("method.a1_lateral_lever_p_plus_half_pitch", "method.a6_half_wind", "speed.include_vmax"):
         assert widget(window, key, QCheckBox).isChecked() is True
     assert widget(window, "coupling[4].force_kN", QAbstractSpinBox).value() == 200.0
@@ -139,7 +147,9 @@ def test_save_then_open_round_trips(window, qtbot, tmp_path):
     assert window.doc.undo_stack.count() == 0 and not window.undo_action.isEnabled()
     assert window.doc.path == path
     assert_plots_equal(window, engine(edited))
-    assert window.table.model.headerData(11, 1) and "my case" in window.table.model.as_tsv().splitlines()[0]
+    # case (3)'s first column (3 + 4 * 2) is headed by its new name
+    assert window.table.model.headerData(11, Qt.Horizontal, Qt.ToolTipRole).splitlines()[0] == "(3) my case"
+    assert window.table.model.as_tsv().splitlines()[0].split("\t")[11] == "(3) my case"
     assert str(path.resolve()) in window.recent_files()
     assert path.name in window.windowTitle()
 
@@ -370,11 +380,18 @@ def test_window_layout_and_recent_files_persist(window, isolated_settings, tmp_p
         again.close()
 
 
-def test_window_icon_follows_the_resources(qapp):
+def test_window_icon_is_the_bundled_svg(qapp):
     from importlib import resources
-    from ykq_gui.app import window_icon
-    present = resources.files("ykq_gui.resources").joinpath("ykq.svg").is_file()
-    assert (window_icon() is not None) == present
+    from PySide6.QtGui import QIcon
+    from ykq_gui.app import application, window_icon
+    svg = resources.files("ykq_gui.resources").joinpath("ykq.svg")
+    assert svg.is_file() and svg.read_text(encoding="utf-8").lstrip().startswith(("<svg", "<?xml"))
+    icon = window_icon()
+    assert icon is not None and not icon.isNull()
+    with resources.as_file(svg) as path:
+        expected = QIcon(str(path)).pixmap(48, 48).toImage()
+    assert icon.pixmap(48, 48).toImage() == expected
+    assert application().windowIcon().pixmap(48, 48).toImage() == expected
 
 
 def test_bad_case_file_on_the_command_line_names_the_problem_then_opens_the_paper_case(
