@@ -40,8 +40,6 @@ class ResultsModel(QAbstractTableModel):
         self._vmax_row: int | None = None  # the row of V_max, labelled as in Table 4
 
     def set_result(self, result) -> None:
-        self.beginResetModel()
-        self.result = result
         cols = []
         if result is not None and result.cases:
             first = result.cases[0]
@@ -52,6 +50,13 @@ class ResultsModel(QAbstractTableModel):
                     cols.append((f"({cr.number}) {cr.label}", f"{name} [{unit}]", getattr(cr, attr), unit))
         elif result is not None:
             cols.append(("", "V [km/h]", result.speed_kmh, "km/h"))
+        rows = len(cols[0][2]) if cols else 0
+        # same rows and headers: update the cells in place (keeps the selection and the scroll
+        # position, and the view repaints only its cells); otherwise a new layout
+        same_layout = rows == self.rowCount() and [c[:2] for c in cols] == [c[:2] for c in self._columns]
+        if not same_layout:
+            self.beginResetModel()
+        self.result = result
         self._columns = cols
         # every cell's text once per result: the view asks for it many times
         self._text = [[f"{v:.3f}" for v in col[2]] for col in cols]
@@ -61,7 +66,10 @@ class ResultsModel(QAbstractTableModel):
             self._vmax_row = result.speed_kmh.size - 1
         self._band = [c >= len(COMMON) and ((c - len(COMMON)) // len(PER_CASE)) % 2 == 0 for c in range(len(cols))]
         self.stale = False
-        self.endResetModel()
+        if not same_layout:
+            self.endResetModel()
+        elif rows:
+            self.dataChanged.emit(self.index(0, 0), self.index(rows - 1, len(cols) - 1))
 
     def set_stale(self, stale: bool) -> None:
         self.stale = stale

@@ -456,3 +456,14 @@ def test_vmax_row_and_axis_are_labelled(window):
     for plot in (window.plots.y1, window.plots.yq):
         assert plot.vmax.value() == ykq_engine.derive(ykq_engine.paper_case()).vmax_kmh
         assert "V_max = 42.19 km/h" in plot.getPlotItem().getAxis("bottom").labelText
+
+
+def test_an_edit_updates_the_table_in_place(window, qtbot):
+    """Same rows and columns: the cells change, the user's selection stays."""
+    view, model = window.table.view, window.table.model
+    view.setCurrentIndex(model.index(21, 3))
+    type_value(qtbot, window, "wagon.tare_t", 14.0)
+    assert view.currentIndex().row() == 21 and view.currentIndex().column() == 3
+    expected = ykq_engine.sweep(window.doc.case).cases[0].Y1_kN[21]
+    assert model.data(model.index(21, 3)) == f"{expected:.3f}"
+    assert model.data(model.index(21, 3)) != f"{engine(ykq_engine.paper_case()).cases[0].Y1_kN[21]:.3f}"
