@@ -177,7 +177,7 @@ def test_inputs_sheet(paper_result, paper_book):
         for name in ("label", "enabled", "preset", "compression_mm", "force_kN", "bg_m"):
             assert rows[f"coupling[{i}].{name}"][0] == getattr(c, name)
     assert rows["contact.profile.name"][0] == "S78"
-    assert rows["contact.profile.points"][0] == len(case.contact.profile.lateral_mm) == 11
+    assert rows["contact.profile.points"][0] == len(case.contact.profile.lateral_mm) == 25
     for symbol, value, unit, meaning in paper_result.derived.as_rows():
         assert rows[symbol][:3] == (value, unit, meaning)
     assert rows["V_max"][0] == paper_result.derived.vmax_kmh
