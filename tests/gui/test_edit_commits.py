@@ -9,6 +9,18 @@ import ykq_engine
 from .helpers import focus, type_label, widget
 
 
+def three_case_file(tmp_path):
+    """A saved case with three coupling cases (one row fewer than the paper case's)."""
+    path = tmp_path / "three.toml"
+    ykq_engine.save_case(ykq_engine.Case(couplings=ykq_engine.paper_case().couplings[:3]), path)
+    return path
+
+
+def type_in_coupling_label(qtbot, window):
+    """Type into coupling (2)'s label without Enter: the text is not committed yet."""
+    qtbot.keyClicks(focus(qtbot, window, "coupling[2].label", QLineEdit), " typed")
+
+
 def test_undo_of_add_case_with_focus_in_the_new_row(window, qtbot):
     window.forms.coupling.add_button.click()
     assert window.wait_for_result()
@@ -34,18 +46,15 @@ def test_rows_rebuilt_with_focus_in_a_kept_row_do_not_edit_the_new_case(window, 
 
 
 def test_open_with_focus_in_a_coupling_label_opens_the_file_unchanged(window, qtbot, tmp_path, monkeypatch):
-    path = tmp_path / "three.toml"
-    three = ykq_engine.Case(couplings=ykq_engine.paper_case().couplings[:3])
-    ykq_engine.save_case(three, path)
-    edit = focus(qtbot, window, "coupling[2].label", QLineEdit)
-    qtbot.keyClicks(edit, " typed")
+    path = three_case_file(tmp_path)
+    type_in_coupling_label(qtbot, window)
     asked = []
     monkeypatch.setattr(QMessageBox, "question", staticmethod(lambda *a, **k: asked.append(a) or QMessageBox.Discard))
     assert window.open_file(path)
     assert window.wait_for_result()
-    assert window.doc.case == three
+    assert window.doc.case == ykq_engine.load_case(path)
     assert not window.doc.modified and window.doc.undo_stack.count() == 0
-    assert widget(window, "coupling[2].label", QLineEdit).text() == three.couplings[1].label
+    assert widget(window, "coupling[2].label", QLineEdit).text() == ykq_engine.paper_case().couplings[1].label
 
 
 def test_edit_of_a_coupling_beyond_the_case_is_ignored(window):
@@ -101,11 +110,8 @@ def test_new_open_and_close_ask_about_a_value_typed_without_enter(window, qtbot,
 
 
 def test_open_with_typed_label_asks_to_save_it_first(window, qtbot, tmp_path, monkeypatch):
-    path = tmp_path / "three.toml"
-    three = ykq_engine.Case(couplings=ykq_engine.paper_case().couplings[:3])
-    ykq_engine.save_case(three, path)
-    edit = focus(qtbot, window, "coupling[2].label", QLineEdit)
-    qtbot.keyClicks(edit, " typed")
+    path = three_case_file(tmp_path)
+    type_in_coupling_label(qtbot, window)
     asked = []
     monkeypatch.setattr(QMessageBox, "question", staticmethod(lambda *a, **k: asked.append(a) or QMessageBox.Cancel))
     assert window.open_file(path) is False
