@@ -295,12 +295,9 @@ class CouplingRow(QGroupBox):
             w.setEnabled(bool(c.enabled))
 
 
-class CouplingPanel(QWidget):
+class CouplingPanel(_Panel):
     def __init__(self, forms: "CaseForms"):
-        super().__init__()
-        self.forms = forms
-        self.lay = QVBoxLayout(self)
-        self.lay.setContentsMargins(6, 6, 6, 6)
+        super().__init__(forms)
         intro = QLabel("Coupling cases, numbered as the curves (1), (2) \u2026 of Figures 3 and 4.", self)
         intro.setWordWrap(True)
         self.lay.addWidget(intro)
