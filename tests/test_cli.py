@@ -1,7 +1,6 @@
 """The ykq-engine command line: output, CSV columns and exit codes."""
 
 import csv
-import io
 import subprocess
 import sys
 from pathlib import Path

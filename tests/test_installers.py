@@ -5,7 +5,6 @@ PyInstaller itself is not run here (too slow for CI): `python installers/build.p
 from __future__ import annotations
 
 import ast
-import configparser
 import importlib.util
 import shutil
 import struct

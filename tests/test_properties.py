@@ -8,16 +8,14 @@ load 3-10 t, tare 10-30 t, both method variants, coupling forces 0-300 kN. Refer
 from __future__ import annotations
 
 import importlib
-import math
 
 import numpy as np
-import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq
 
 import ykq_engine
-from ykq_engine import equilibrium, forces
+from ykq_engine import equilibrium
 
 # ``ykq_engine.sweep`` is the function; the module is reached through importlib
 sweep_mod = importlib.import_module("ykq_engine.sweep")

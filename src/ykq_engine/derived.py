@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import contact, forces, geometry, track
-from .units import daN_m2_to_kN_m2, mm_to_m, tf_cm2_to_kN_m2, tf_to_kN
+from .units import daN_m2_to_kN_m2, mm_to_m, tf_to_kN
 
 
 @dataclass(frozen=True)

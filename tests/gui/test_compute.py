@@ -7,7 +7,6 @@ import time
 from PySide6.QtCore import QCoreApplication, QEvent
 from PySide6.QtWidgets import QAbstractSpinBox
 
-import ykq_engine
 from ykq_gui import compute
 
 from .helpers import assert_plots_equal, engine, type_value, widget
@@ -77,7 +76,6 @@ def test_closing_while_a_sweep_runs_waits_for_it_quietly(qapp, qtbot, blocking_s
     win.computer.last_duration_s = 1.0
     win.show()
     qtbot.waitUntil(lambda: len(calls) == 1)  # the first sweep runs in the pool and blocks
-    pool = win.computer.pool
     threading.Timer(0.2, release.set).start()
     assert win.close()
     win.deleteLater()

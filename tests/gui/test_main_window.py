@@ -1,6 +1,5 @@
 """The main window against the engine: curves, table, edits, presets, undo, files, problems."""
 
-from dataclasses import replace
 
 import numpy as np
 import pytest
