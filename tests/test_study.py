@@ -12,11 +12,16 @@ from ykq_engine.study import (
     Study,
     StudyCancelled,
     _speed_rows,
+    default_range,
+    heat_map_axes,
     numeric_keys,
     parse_axis,
     radius_speed_map,
+    radius_speed_map_steps,
     run_study,
+    settings_study,
     study_problems,
+    study_steps,
 )
 
 TOL = 1e-8  # the free positions' bisection runs to 1e-10 m; its iteration count follows the batch
@@ -207,15 +212,15 @@ def test_progress_and_cancel():
         run_study(study, lambda done, total: done < 2)
 
 
-def test_large_radius_studies_run_in_chunks_with_the_same_numbers(monkeypatch):
-    from ykq_engine import study as study_module
+def test_large_radius_studies_run_in_chunks_with_the_same_numbers():
     case = ykq_engine.paper_case()
     study = Study(case, (Axis("track.radius_m", 100.0, 350.0, 40),))
     whole = run_study(study)
-    monkeypatch.setattr(study_module, "CHUNK_POINTS", 300)
     calls = []
-    chunked = run_study(study, lambda d, t: calls.append(t) or True)
-    assert calls[0] > 5
+    chunked = run_study(study, lambda d, t: calls.append(t) or True, chunk_points=600)
+    # V_max(350 m) = 84.4 km/h: (84.4 - 2)/2 + 2 = 43 speeds x 4 cases = 172 points a radius,
+    # so 600 points are 3 radii a chunk: 14 chunks for the 40 radii
+    assert calls[0] == len(calls) == 14
     for a, b in zip(whole.cases, chunked.cases):
         np.testing.assert_allclose(a.YQ_flange, b.YQ_flange, atol=TOL)
 
@@ -230,3 +235,109 @@ def test_radius_speed_map_is_sweep_grid():
     with pytest.raises(CaseError) as exc:
         radius_speed_map(case, np.array([90.0, 200.0]), speeds)
     assert exc.value.problems[0][0] == "track.radius_m"
+
+
+def test_study_steps_is_run_study_one_chunk_at_a_time():
+    case = ykq_engine.paper_case()
+    study = Study(case, (Axis("track.radius_m", 100.0, 350.0, 40),))
+    steps = study_steps(study, chunk_points=600)
+    seen = []
+    while True:
+        try:
+            seen.append(next(steps))
+        except StopIteration as stop:
+            result = stop.value
+            break
+    assert seen == [(k, 14) for k in range(1, 15)]
+    np.testing.assert_array_equal(result.cases[3].YQ_flange, run_study(study).cases[3].YQ_flange)
+    # closing the generator part-way is a cancel: nothing is left running, no result
+    steps = study_steps(study, chunk_points=600)
+    assert next(steps) == (1, 14)
+    steps.close()
+    with pytest.raises(StopIteration):
+        next(steps)
+
+
+def test_radius_speed_map_in_steps_is_the_map_in_one_call():
+    case = ykq_engine.paper_case()
+    radii, speeds = np.linspace(100, 350, 45), np.linspace(0, 60, 9)
+    steps = radius_speed_map_steps(case, radii, speeds, chunk_radii=20)
+    assert [next(steps), next(steps), next(steps)] == [(1, 3), (2, 3), (3, 3)]
+    with pytest.raises(StopIteration) as stop:
+        next(steps)
+    joined, whole = stop.value.value, ykq_engine.sweep_grid(case, radii, speeds)
+    for name in ("radius_m", "vmax_kmh", "admissible", "YQ_flange", "Y1_kN", "configuration", "F_buffer_kN"):
+        np.testing.assert_array_equal(getattr(joined, name), getattr(whole, name), err_msg=name)
+    assert joined.labels == whole.labels and joined.YQ_flange.shape == (4, 45, 9)
+
+
+def test_heat_map_axes_follow_a_radius_study_else_table1():
+    case = ykq_engine.paper_case()
+    r, v = heat_map_axes(Study(case, (Axis("track.radius_m", 120.0, 300.0, 10),)))
+    assert (r[0], r[-1], r.size, v[0], v.size) == (120.0, 300.0, 200, 0.0, 200)
+    # the largest V_max over the radii is that of the widest curve, eq. (V_max)
+    assert v[-1] == pytest.approx(float(ykq_engine.derive(case.set("track.radius_m", 300.0)).vmax_kmh))
+    r, _ = heat_map_axes(Study(case, (Axis("wagon.pitch_m", 4.0, 8.0, 5),)))
+    assert (r[0], r[-1]) == (100.0, 350.0)
+
+
+def test_the_case_keeps_its_study_settings_in_the_file(tmp_path):
+    case = ykq_engine.paper_case()
+    assert case.study == ykq_engine.StudySettings("track.radius_m", 100.0, 350.0, 51)
+    edited = case.set("study.key", "coupling[4].force_kN").set("study.start", 0.0).set("study.stop", 400.0) \
+        .set("study.count", 9)
+    path = ykq_engine.save_case(edited, tmp_path / "s.toml")
+    assert '[study]\nkey = "coupling[4].force_kN"\nstart = 0.0\nstop = 400.0\ncount = 9\n' in path.read_text()
+    back = ykq_engine.load_case(path)
+    assert back.study == edited.study and back == edited
+    study = settings_study(back)
+    assert study.axes == (Axis("coupling[4].force_kN", 0.0, 400.0, 9),)
+    # the settings do not change the sweep
+    np.testing.assert_array_equal(ykq_engine.sweep(edited).cases[3].Y1_kN, ykq_engine.sweep(case).cases[3].Y1_kN)
+
+
+@pytest.mark.parametrize("section, key, words", [
+    ('key = "track.radius"', "study.key", "did you mean track.radius_m?"),
+    ('key = "method.variant"', "study.key", "is not a numeric input"),
+    ('key = "coupling[5].force_kN"', "study.key", "the case has 4 coupling cases"),
+    ("key = 3", "study.key", "must be a text"),
+    ("count = 0", "study.count", "from 1 to 100000"),
+    ("count = 5.0", "study.count", "must be a whole number"),
+    ('start = "a"', "study.start", "must be a number"),
+    ("stop = nan", "study.stop", "must be a finite number"),
+    ("steps = 4", "study.steps", "unknown key"),
+])
+def test_bad_study_settings_in_a_file_name_the_key(section, key, words):
+    text = ykq_engine.dumps_case(ykq_engine.paper_case()) + f"\n[study]\n{section}\n"
+    text = text.replace('[study]\nkey = "track.radius_m"\nstart = 100.0\nstop = 350.0\ncount = 51\n', "", 1)
+    with pytest.raises(CaseError) as exc:
+        ykq_engine.loads_case(text)
+    assert [p[0] for p in exc.value.problems] == [key]
+    assert words in str(exc.value)
+
+
+def test_a_range_outside_the_key_is_kept_in_the_file_and_refused_when_run():
+    # S given: R up to 3000 m; S back from Table 1: the file still loads, the study says why
+    case = ykq_engine.paper_case().set("study.stop", 600.0)
+    back = ykq_engine.loads_case(ykq_engine.dumps_case(case))
+    assert back.study.stop == 600.0
+    with pytest.raises(CaseError) as exc:
+        run_study(settings_study(back))
+    assert "track.radius_m = 600: stop: must be between 100 and 350 m" in str(exc.value)
+
+
+def test_removing_a_coupling_case_renumbers_or_resets_the_study_key():
+    case = ykq_engine.paper_case().set("study.key", "coupling[4].force_kN").set("study.stop", 400.0)
+    assert case.remove_coupling(1).study.key == "coupling[3].force_kN"
+    assert case.remove_coupling(1).study.stop == 400.0
+    assert case.remove_coupling(3).study == ykq_engine.StudySettings()
+    assert case.remove_coupling(3).couplings == case.couplings[:3]
+
+
+def test_default_range_is_the_value_plus_minus_half_inside_the_key_range():
+    case = ykq_engine.paper_case()
+    assert default_range(case, "track.radius_m") == (100.0, 350.0)
+    assert default_range(case, "wagon.pitch_m") == (4.5, 13.5)  # a = 9 m +- 50 %
+    assert default_range(case, "coupling[1].force_kN") == (0.0, 2000.0)  # F = 0: the key's range
+    lo, hi = default_range(case, "contact.friction_c1")
+    assert (lo, hi) == pytest.approx((-0.036375, -0.012125))

@@ -21,6 +21,7 @@ from .case import (
                    Limits,
                    Method,
                    SpeedGrid,
+                   StudySettings,
                    Track,
                    Wagon,
                    paper_case,
@@ -35,7 +36,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "FIELDS", "Case", "CaseError", "CaseResult", "Contact", "CouplingCase", "GridResult", "Limits",
-    "Method", "Profile", "SpeedGrid", "SweepResult", "Track", "Wagon", "__version__", "case_from_dict",
+    "Method", "Profile", "SpeedGrid", "StudySettings", "SweepResult", "Track", "Wagon", "__version__", "case_from_dict",
     "case_to_dict", "derive", "dumps_case", "load_case", "load_profile_csv", "loads_case",
     "paper_case", "s78", "save_case", "speeds_kmh", "sweep", "sweep_grid", "validate", "Verdict",
     "assess",

@@ -352,6 +352,20 @@ class Method:
         return "custom"
 
 
+@dataclass(frozen=True)
+class StudySettings:
+    """The study a case file keeps (``[study]``; docs/study.md): one swept input ``key`` (a
+    numeric key, ``coupling[n].force_kN`` for a coupling case's), ``count`` values from
+    ``start`` to ``stop``. Not an input of the sweep: it is what the Study window (and
+    ``ykq-engine study`` without ``--vary``) runs. ``ykq_engine.study.settings_problems``
+    checks it."""
+
+    key: str = "track.radius_m"
+    start: float = 100.0  # Table 1's radii
+    stop: float = 350.0
+    count: int = 51
+
+
 def default_couplings(force_from: str = "geometry") -> tuple[CouplingCase, ...]:
     """The paper's four cases (1)-(4): without moment, then the three B36 RP 32 presets with
     their F from ``force_from`` (new cases: the geometry; the paper case: entered)."""
@@ -381,7 +395,7 @@ def _known_key(method):
             if m:  # coupling[n].x: suggest within the coupling case's keys, same n
                 known = [f"{m.group(1)}.{k.split('.', 1)[1]}" for k in FIELDS if k.startswith("coupling.")]
             else:
-                known = [*FIELDS, "contact.profile"]
+                known = [*FIELDS, "contact.profile", *STUDY_KEYS]
             raise CaseError([(str(key), _MISSING, unknown_key_text(key, known))]) from exc
     return checked
 
@@ -397,6 +411,7 @@ class Case:
     method: Method = field(default_factory=Method)
     limits: Limits = field(default_factory=Limits)
     coupling_geometry: CouplingGeometryInputs = field(default_factory=CouplingGeometryInputs)
+    study: StudySettings = field(default_factory=StudySettings)
 
     @_known_key
     def get(self, key: str):
@@ -460,6 +475,20 @@ class Case:
         cs[index] = replace(cs[index], **changes)
         return replace(self, couplings=tuple(cs))
 
+    def remove_coupling(self, index: int) -> "Case":
+        """A copy without coupling case ``index`` (0-based). A study over a field of a later
+        coupling case follows its case's new number; one over the removed case's field sweeps
+        the radius instead (``StudySettings()``)."""
+        cs = list(self.couplings)
+        cs.pop(index)
+        study = self.study
+        ck = parse_coupling_key(study.key)
+        if ck is not None and ck[0] == index:
+            study = StudySettings()
+        elif ck is not None and ck[0] > index:
+            study = replace(study, key=f"coupling[{ck[0]}].{ck[1]}")
+        return replace(self, couplings=tuple(cs), study=study)
+
     def _coupling_index(self, key: str, index: int) -> int:
         if not 0 <= index < len(self.couplings):
             raise KeyError(f"{key}: the case has {len(self.couplings)} coupling cases")
@@ -502,6 +531,9 @@ class Case:
         other B36 cases use (``_preset_source``)."""
         return CouplingCase.from_preset(key, label, force_from=self._preset_source(None))
 
+
+#: the keys of ``[study]`` (``Case.get("study.count")``)
+STUDY_KEYS = tuple(f"study.{f.name}" for f in fields(StudySettings))
 
 _COUPLING_KEY = re.compile(r"^coupling\[(\d+)\]\.(\w+)$")
 

@@ -19,6 +19,7 @@ Layout (``examples/paper_ks_r150.toml``)::
                buffer_head_width_mm, buffer_stroke_mm, half_coupling_length_mm,
                screw_tightening_range_mm, draw_gear_preload_kN, draw_gear_stiffness_kN_per_mm
     [coupling_geometry.buffer]  name (the bundled characteristic: its name only) [, stroke_mm, force_kN]
+    [study]    key, start, stop, count   (the study the Study window runs; not an input)
     [[coupling]] label, enabled, preset, compression_mm, force_kN, [bg_m], [force_from],
                [tightening], [tightening_mm], [train_force_kN]   (one per case)
 
@@ -30,7 +31,9 @@ file written before them) give the results as before: force_from "entered", coup
 "one_end", the tightening level of the case's preset, train force 0, [coupling_geometry] the
 defaults (unused by entered forces); bg_m absent means 0 with entered forces (as before) and the
 geometric lever with force_from = "geometry"; no [[coupling]] at all gives the paper's four
-cases with their entered forces (as before; ``Case()`` computes the B36 presets instead).
+cases with their entered forces (as before; ``Case()`` computes the B36 presets instead). A
+missing [study] is a radius study 100-350 m in 51 values; its key must be a numeric input of
+the case (``study.settings_problems``), its range is checked when the study runs.
 Unknown keys, wrong types, NaN and values out of range are errors, all reported at once
 (``CaseError``). A wheel/rail pair's files are read
 when the case is (a bad file is a problem of contact.profile.wheel / .rail naming the file, the
@@ -67,6 +70,7 @@ from .case import (
     Method,
     ProfileSetup,
     SpeedGrid,
+    StudySettings,
     Track,
     Wagon,
     default_couplings,
@@ -77,6 +81,7 @@ from .coupling import PRESETS
 from .coupling_geometry import BufferCharacteristic, default_buffer_characteristic
 from .profile import BUILTIN_NAME, Profile, s78
 from .profile_pair import RAIL_KEY, WHEEL_KEY, WheelRailPair, is_pair, load_ref, spec_for
+from .study import settings_problems
 
 _SECTIONS = {"wagon": Wagon, "track": Track, "contact": Contact, "speed": SpeedGrid, "method": Method,
              "limits": Limits, "coupling_geometry": CouplingGeometryInputs}
@@ -131,6 +136,7 @@ def case_to_dict(case: Case, base_dir=None) -> dict:
             elif v is not None:
                 sec[f.name] = v
         out[section] = sec
+    out["study"] = {f.name: getattr(case.study, f.name) for f in fields(case.study)}
     # bg_m None (the geometric lever) is written as no bg_m
     out["coupling"] = [{f.name: getattr(c, f.name) for f in fields(c) if getattr(c, f.name) is not None}
                        for c in case.couplings]
@@ -353,7 +359,7 @@ def case_from_dict(data: dict, base_dir=None) -> Case:
     problems: list = []
     if not isinstance(data, dict):
         raise CaseError([("case", _MISSING, "must be a TOML table")])
-    known = {"name", "coupling", *_SECTIONS}
+    known = {"name", "coupling", "study", *_SECTIONS}
     for k in data:
         if k not in known:
             problems.append((k, _MISSING, unknown_key_text(k, sorted(known))))
@@ -383,15 +389,44 @@ def case_from_dict(data: dict, base_dir=None) -> Case:
                     problems.append((f"coupling[{i}].label", _MISSING, "is required"))
                 values["label"] = "?"
             couplings.append(CouplingCase(**_coupling_defaults(values)))
-    case = Case(name=name, couplings=tuple(couplings), **parts)
+    study_given = _study(data.get("study", {}), problems)
+    case = Case(name=name, couplings=tuple(couplings), study=study_given, **parts)
     if problems:  # also report the range problems of the fields that did parse
         seen = {p[0] for p in problems}
         problems += [p for p in validate(case) if p[0] not in seen]
         raise CaseError(problems)
-    problems = validate(case)
+    problems = validate(case) + settings_problems(case)
     if problems:
         raise CaseError(problems)
     return case
+
+
+def _study(data, problems) -> StudySettings:
+    """[study] (the study the case keeps; ``study.settings_problems`` checks the key against
+    the case once it is built): key a text, start and stop numbers, count a whole number."""
+    if not isinstance(data, dict):
+        problems.append(("study", data, "must be a table"))
+        return StudySettings()
+    values: dict[str, Any] = {}
+    names = [f.name for f in fields(StudySettings)]
+    for k, v in data.items():
+        key = f"study.{k}"
+        if k not in names:
+            problems.append((key, _MISSING, unknown_key_text(key, [f"study.{n}" for n in names])))
+        elif k == "key":
+            t = _typed(key, v, str, problems)
+            if t is not _MISSING:
+                values[k] = t
+        elif k == "count":
+            if isinstance(v, bool) or not isinstance(v, int):
+                problems.append((key, _short(v), "must be a whole number (the number of values)"))
+            else:
+                values[k] = v
+        else:
+            t = _typed(key, v, float, problems)
+            if t is not _MISSING:
+                values[k] = t
+    return StudySettings(**values)
 
 
 def _angle_given_with_a_pair(data: dict, parts: dict) -> None:

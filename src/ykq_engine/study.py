@@ -27,9 +27,10 @@ How it is vectorised (no Python loop over speeds, and none over radii or couplin
   equilibrium model holds as scalars: one vectorised solve (all coupling cases x speeds, and
   the radii or coupling values of a second swept input) per value, in a loop over the values.
 
-Large studies run in chunks of about ``CHUNK_POINTS`` (radius, speed) points; ``progress``
-(``done, total -> bool``) is called after each, and returning False stops the study
-(``StudyCancelled``).
+Large studies run in chunks of about ``CHUNK_POINTS`` (coupling case, radius, speed) points;
+``progress`` (``done, total -> bool``) is called after each, and returning False stops the
+study (``StudyCancelled``). ``study_steps`` is the same as a generator of the chunks, which the
+GUI runs one at a time between its events.
 """
 
 from __future__ import annotations
@@ -150,6 +151,36 @@ def numeric_keys(case: Case) -> list[str]:
     return out
 
 
+def _key_problems(case: Case, key: str) -> list[tuple[str, object, str]]:
+    """Why ``key`` cannot be swept for ``case`` (an unknown key with the closest one, a
+    non-numeric input, a coupling case the case does not have); empty when it can."""
+    spec = FIELDS.get(spec_key(key))
+    if spec is None or spec.kind is not float or (spec.key.startswith("coupling.") and
+                                                  parse_coupling_key(key) is None):
+        try:
+            case.get(key)  # an unknown key: CaseError with the closest one
+        except CaseError as exc:
+            return list(exc.problems)
+        return [(key, _missing(), "is not a numeric input (a study sweeps numbers: "
+                 + ", ".join(numeric_keys(case)[:3]) + ", ...)")]
+    ck = parse_coupling_key(key)
+    if ck is not None and not 0 <= ck[0] < len(case.couplings):
+        return [(key, _missing(), f"unknown key: the case has {len(case.couplings)} coupling cases")]
+    return []
+
+
+def _count_problem(count) -> str | None:
+    if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= MAX_COUNT:
+        return f"COUNT must be a whole number from 1 to {MAX_COUNT}"
+    return None
+
+
+def _finite_problem(v) -> str | None:
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        return "must be a finite number"
+    return None
+
+
 def study_problems(study: Study) -> list[tuple[str, object, str]]:
     """Every problem of a study's swept inputs (key, value, message); empty when it can run."""
     case = study.case
@@ -160,31 +191,23 @@ def study_problems(study: Study) -> list[tuple[str, object, str]]:
     if len(set(keys)) != len(keys):
         out.append((keys[0], _missing(), "is swept twice"))
     for a in study.axes:
-        spec = FIELDS.get(spec_key(a.key))
-        if spec is None or spec.kind is not float or (spec.key.startswith("coupling.") and
-                                                      parse_coupling_key(a.key) is None):
-            try:
-                case.get(a.key)  # an unknown key: CaseError with the closest one
-            except CaseError as exc:
-                out.extend(exc.problems)
-                continue
-            out.append((a.key, _missing(), "is not a numeric input (a study sweeps numbers: "
-                        + ", ".join(numeric_keys(case)[:3]) + ", ...)"))
+        key_problems = _key_problems(case, a.key)
+        if key_problems:
+            out.extend(key_problems)
             continue
-        ck = parse_coupling_key(a.key)
-        if ck is not None and not 0 <= ck[0] < len(case.couplings):
-            out.append((a.key, _missing(), f"unknown key: the case has {len(case.couplings)} coupling cases"))
-            continue
-        if isinstance(a.count, bool) or not isinstance(a.count, int) or not 1 <= a.count <= MAX_COUNT:
-            out.append((a.key, a.count, f"COUNT must be a whole number from 1 to {MAX_COUNT}"))
+        spec = FIELDS[spec_key(a.key)]
+        count_problem = _count_problem(a.count)
+        if count_problem:
+            out.append((a.key, a.count, count_problem))
             continue
         hi = spec.maximum
         if a.key == RADIUS_KEY and case.track.overwidening_mm is not None:
             hi = RADIUS_MAX_WITH_EXPLICIT_S_M
         assert spec.minimum is not None and hi is not None
         for name, v in (("start", a.start), ("stop", a.stop)):
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                out.append((a.key, v, f"{name} must be a finite number"))
+            finite_problem = _finite_problem(v)
+            if finite_problem:
+                out.append((a.key, v, f"{name} {finite_problem}"))
             elif not spec.minimum <= v <= hi:
                 msg = range_text(replace(spec, maximum=hi))
                 if a.key == RADIUS_KEY and hi == spec.maximum and v > hi:
@@ -205,6 +228,53 @@ def study_problems(study: Study) -> list[tuple[str, object, str]]:
         except CaseError as exc:
             out.extend((k, val, f"{m} (with {key} = {v:g})") for k, val, m in exc.problems)
     return out
+
+
+# --------------------------------------------------------------------------------------------
+# the study a case keeps ([study] of the case file)
+# --------------------------------------------------------------------------------------------
+
+def settings_problems(case: Case) -> list[tuple[str, object, str]]:
+    """What is wrong with ``case.study`` as such (keys ``study.key``, ``study.count``,
+    ``study.start``, ``study.stop``): a key that cannot be swept, a count out of 1..MAX_COUNT,
+    ends that are not finite numbers. Whether the ends lie in the key's range is asked when the
+    study runs (``study_problems``, naming the key): a case whose radius range narrowed (S back
+    from Table 1) still loads and saves with its study."""
+    st = case.study
+    out: list[tuple[str, object, str]] = []
+    if not isinstance(st.key, str):
+        out.append(("study.key", st.key, "must be a text"))
+    else:
+        out.extend(("study.key", st.key, f"{k}: {m}" if k != st.key else m) for k, _v, m in _key_problems(case, st.key))
+    count_problem = _count_problem(st.count)
+    if count_problem:
+        out.append(("study.count", st.count, count_problem.replace("COUNT", "the number of values")))
+    for name in ("start", "stop"):
+        v = getattr(st, name)
+        finite_problem = _finite_problem(v)
+        if finite_problem:
+            out.append((f"study.{name}", v, finite_problem))
+    return out
+
+
+def settings_study(case: Case) -> Study:
+    """The study ``case.study`` describes, on ``case`` itself."""
+    st = case.study
+    return Study(case, (Axis(st.key, float(st.start), float(st.stop), int(st.count)),))
+
+
+def default_range(case: Case, key: str) -> tuple[float, float]:
+    """The range a study of ``key`` starts with: Table 1's radii for the radius, else the
+    case's value +-50 % inside the key's range (the key's range when the value is 0 or None)."""
+    if key == RADIUS_KEY:
+        return (100.0, 350.0)
+    spec = FIELDS[spec_key(key)]
+    assert spec.minimum is not None and spec.maximum is not None
+    v = case.get(key)
+    if v is None or not isinstance(v, (int, float)) or v == 0:
+        return (float(spec.minimum), float(spec.maximum))
+    lo, hi = sorted((0.5 * float(v), 1.5 * float(v)))
+    return (max(float(spec.minimum), lo), min(float(spec.maximum), hi))
 
 
 def check_study(study: Study) -> Study:
@@ -395,9 +465,30 @@ def _kind(key: str) -> str:
     return "case"
 
 
-def run_study(study: Study, progress: Progress | None = None) -> StudyResult:
+def run_study(study: Study, progress: Progress | None = None, chunk_points: int | None = None) -> StudyResult:
     """The study's worst values per coupling case and point (module docstring). CaseError
     naming the key for a bad key or range; StudyCancelled when ``progress`` returns False."""
+    return drain(study_steps(study, chunk_points), progress)
+
+
+def drain(steps, progress: Progress | None = None):
+    """Run a step generator (``study_steps``, ``radius_speed_map_steps``) to its end and return
+    its result; ``progress(done, total)`` after each step, False stops it (StudyCancelled)."""
+    while True:
+        try:
+            done, total = next(steps)
+        except StopIteration as stop:
+            return stop.value
+        if progress is not None and progress(done, total) is False:
+            steps.close()
+            raise StudyCancelled()
+
+
+def study_steps(study: Study, chunk_points: int | None = None):
+    """``run_study`` as a generator: yields (done, total) after each chunk of about
+    ``chunk_points`` (default ``CHUNK_POINTS``) (coupling case, radius, speed) points or each value of a looped key, and
+    returns the StudyResult (``drain``). The GUI runs one step at a time between its events, so
+    a study never holds the window for longer than one step; closing the generator cancels it."""
     check_study(study)
     case = study.case
     axes = study.axes
@@ -418,7 +509,7 @@ def run_study(study: Study, progress: Progress | None = None) -> StudyResult:
     # radius chunks: about CHUNK_POINTS (radius, speed, coupling value) points each
     n_cv = axes[coupling_axis].count if coupling_axis is not None else 1
     per_radius = max(1, int(math.ceil(_n_speeds_estimate(case, radii) * n_cv * len(enabled))))
-    step = max(1, CHUNK_POINTS // per_radius)
+    step = max(1, int(CHUNK_POINTS if chunk_points is None else chunk_points) // per_radius)
     chunks = [slice(s, min(s + step, n_r)) for s in range(0, n_r, step)]
     total, done = len(loop_points) * len(chunks), 0
     shape = study.shape
@@ -458,8 +549,7 @@ def run_study(study: Study, progress: Progress | None = None) -> StudyResult:
             target = lim[tuple(idx)]
             target[...] = np.reshape(limits, (3,) + (1,) * (target.ndim - 1))
             done += 1
-            if progress is not None and progress(done, total) is False:
-                raise StudyCancelled()
+            yield done, total
     nadal, yq_lim, prud = lim
     cases = []
     for k, (number, cc) in enumerate(enabled):
@@ -541,4 +631,51 @@ def radius_speed_map(case: Case, radii_m, speeds_kmh) -> GridResult:
     check_study(Study(case, (Axis(RADIUS_KEY, float(r.min()), float(r.max()), 1),)))
     if np.any(~np.isfinite(track.overwidening_mm(r))) and case.track.overwidening_mm is None:
         raise CaseError([(RADIUS_KEY, float(r.max()), track.TABLE1_RADIUS_PROBLEM)])
-    return sweep_grid(case, r, speeds_kmh)
+    return drain(radius_speed_map_steps(case, radii_m, speeds_kmh, chunk_radii=max(1, r.size)))
+
+
+#: radii per step of ``radius_speed_map_steps`` (200 speeds x 4 cases: about 10 ms a step)
+MAP_CHUNK_RADII = 20
+#: GridResult fields along the radius: axis 0 (per radius), axis 1 (per case and radius)
+_GRID_PER_RADIUS = ("radius_m", "vmax_kmh", "admissible")
+_GRID_PER_CASE_RADIUS = ("Y1_kN", "Y_over_Q", "position", "YQ_flange", "state_admissible", "configuration",
+                         "C_T_mm", "F_buffer_kN", "M_TLC_kNm", "F_c_kN")
+
+
+def radius_speed_map_steps(case: Case, radii_m, speeds_kmh, chunk_radii: int = MAP_CHUNK_RADII):
+    """``radius_speed_map`` as a generator (``study_steps``' protocol): ``sweep_grid`` over
+    ``chunk_radii`` radii a step, the parts joined along the radius; returns the GridResult."""
+    r = np.asarray(radii_m, dtype=float).ravel()
+    check_study(Study(case, (Axis(RADIUS_KEY, float(r.min()), float(r.max()), 1),)))
+    if np.any(~np.isfinite(track.overwidening_mm(r))) and case.track.overwidening_mm is None:
+        raise CaseError([(RADIUS_KEY, float(r.max()), track.TABLE1_RADIUS_PROBLEM)])
+    n = max(1, int(chunk_radii))
+    parts = []
+    total = -(-r.size // n)
+    for k in range(total):
+        parts.append(sweep_grid(case, r[k * n:(k + 1) * n], speeds_kmh))
+        yield k + 1, total
+    if len(parts) == 1:
+        return parts[0]
+    joined: dict[str, Any] = {name: np.concatenate([getattr(p, name) for p in parts], axis=0) for name in _GRID_PER_RADIUS}
+    joined.update({name: np.concatenate([getattr(p, name) for p in parts], axis=1) for name in _GRID_PER_CASE_RADIUS})
+    return replace(parts[0], **joined)
+
+
+#: the heat map's grid (``heat_map_axes``)
+MAP_RADII = MAP_SPEEDS = 200
+MAP_RADIUS_RANGE_M = (100.0, 350.0)  # Table 1's radii
+
+
+def heat_map_axes(study: Study) -> tuple[np.ndarray, np.ndarray]:
+    """The radii and speeds of a study's heat map: the study's radius range when it sweeps the
+    radius (with more than one value), else Table 1's (within Table 1 unless the case gives
+    S), ``MAP_RADII`` of them; ``MAP_SPEEDS`` speeds from 0 to the largest V_max over them."""
+    case = study.case
+    r_axis = next((a for a in study.axes if a.key == RADIUS_KEY and a.count > 1), None)
+    lo, hi = (min(r_axis.start, r_axis.stop), max(r_axis.start, r_axis.stop)) if r_axis else MAP_RADIUS_RANGE_M
+    if case.track.overwidening_mm is None:
+        lo, hi = max(lo, MAP_RADIUS_RANGE_M[0]), min(hi, MAP_RADIUS_RANGE_M[1])
+    radii = np.linspace(lo, hi, MAP_RADII)
+    vmax = float(np.max(curve(case, radii).vmax_kmh))
+    return radii, np.linspace(0.0, vmax, MAP_SPEEDS)

@@ -112,9 +112,8 @@ class CaseDocument(QObject):
         return self.push(replace(self.case, couplings=self.case.couplings + (c,)), f"add coupling case {c.label}")
 
     def remove_coupling(self, index: int) -> bool:
-        cs = list(self.case.couplings)
-        removed = cs.pop(index)
-        return self.push(replace(self.case, couplings=tuple(cs)), f"remove coupling case {removed.label}")
+        removed = self.case.couplings[index]
+        return self.push(self.case.remove_coupling(index), f"remove coupling case {removed.label}")
 
     def set_profile(self, profile) -> bool:
         return self.push(self.case.set("contact.profile", profile), f"wheel profile {profile.name}")

@@ -74,7 +74,9 @@ def modified_name(case) -> str:
     the inputs differ from the paper case's; every other name as it is."""
     if case.name not in (PAPER_NAME, PAPER_NAME + MODIFIED_MARK):
         return case.name
-    return PAPER_NAME if replace(case, name=PAPER_NAME) == PAPER_CASE else PAPER_NAME + MODIFIED_MARK
+    # the study settings are not inputs: a study of the paper case is still the paper case
+    same = replace(case, name=PAPER_NAME, study=PAPER_CASE.study) == PAPER_CASE
+    return PAPER_NAME if same else PAPER_NAME + MODIFIED_MARK
 
 
 #: keys whose widget range is wider than FIELDS' because the engine allows more in context
