@@ -86,7 +86,25 @@ def test_bad_keys_and_ranges_exit_2_naming_them(capsys, vary, message):
     assert "Traceback" not in err
 
 
-def test_study_needs_vary(capsys):
-    with pytest.raises(SystemExit) as exc:  # argparse's exit, status 2 with one line
-        cli.main(["study", str(EXAMPLE)])
-    assert exc.value.code == 2 and "--vary" in capsys.readouterr().err
+def test_without_vary_the_study_of_the_case_file_runs(capsys, tmp_path):
+    path = tmp_path / "s.toml"
+    ykq_engine.save_case(ykq_engine.paper_case().set("study.key", "coupling[4].force_kN").set("study.start", 0.0)
+                         .set("study.stop", 400.0).set("study.count", 5), path)
+    code, out, err = run(capsys, "study", path, "--csv", "-")
+    assert code == 0, err
+    rows = list(csv.DictReader(io.StringIO(out)))
+    assert [float(r["coupling[4].force_kN"]) for r in rows if r["case"] == "4"] == [0.0, 100.0, 200.0, 300.0, 400.0]
+    # F = 0 in case (4) is case (1), without moment: the same worst Y/Q
+    by = {(r["case"], r["coupling[4].force_kN"]): float(r["YQ_flange"]) for r in rows}
+    assert by[("4", "0.0")] == pytest.approx(by[("1", "0.0")], abs=1e-9)
+    # the example's [study]: the radius 100-350 m in 51 values
+    code, out, err = run(capsys, "study", EXAMPLE)
+    assert code == 0, err
+    assert "study over track.radius_m = 100..350 (51 values)" in out
+
+
+def test_a_case_file_study_out_of_range_exits_2_naming_the_key(capsys, tmp_path):
+    path = tmp_path / "s.toml"
+    ykq_engine.save_case(ykq_engine.paper_case().set("study.stop", 600.0), path)
+    code, out, err = run(capsys, "study", path)
+    assert code == 2 and "track.radius_m = 600: stop: must be between 100 and 350 m" in err

@@ -6,7 +6,8 @@
     ykq-engine contact WHEEL RAIL [--inclination 1:40] [--gauge-mm 1435] [--flange-back-mm 1360]
                       [--radius-mm 460] [--measuring-plane-mm 70] [--max-mm 15] [--step-mm 0.5]
                       [--csv PATH|-]
-    ykq-engine study CASE.toml --vary KEY=START:STOP:COUNT [--vary ...] [--csv PATH|-] [--xlsx OUT.xlsx]
+    ykq-engine study CASE.toml [--vary KEY=START:STOP:COUNT [--vary ...]] [--csv PATH|-] [--xlsx OUT.xlsx]
+                     (without --vary: the study the case file keeps, [study])
 
 Exit status: 0 success; 1 ``validate`` out of tolerance, or ``check``: a limit exceeded or a
 case not assessable; 2 bad input or a file or standard
@@ -454,12 +455,12 @@ def study_csv_text(result) -> str:
 
 
 def _cmd_study(args) -> int:
-    from .study import Study, parse_axis, run_study
+    from .study import Study, parse_axis, run_study, settings_study
     if args.xlsx == "-":
         raise WriteError("cannot write the workbook to standard output: --xlsx needs a file name")
     axes = []
     problems = []
-    for text in args.vary:
+    for text in args.vary or ():
         try:
             axes.append(parse_axis(text))
         except CaseError as exc:
@@ -467,7 +468,7 @@ def _cmd_study(args) -> int:
     if problems:
         raise CaseError(problems)
     case = load_case_named(args.case)
-    result = run_study(Study(case, tuple(axes)))
+    result = run_study(Study(case, tuple(axes)) if axes else settings_study(case))
     if args.csv == "-":
         _out(study_csv_text(result))
     else:
@@ -539,9 +540,9 @@ def _main(argv=None) -> int:
     s = sub.add_parser("study", help="worst Y/Q flange, |sum Y| and Y1 over the speeds against one or two "
                        "swept inputs, with the margins and where a limit is crossed")
     s.add_argument("case", help="case file (TOML)")
-    s.add_argument("--vary", metavar="KEY=START:STOP:COUNT", action="append", required=True,
+    s.add_argument("--vary", metavar="KEY=START:STOP:COUNT", action="append",
                    help="a swept input, e.g. track.radius_m=100:350:51 or coupling[4].force_kN=0:400:41 (once "
-                   "or twice)")
+                   "or twice); without it, the study the case file keeps ([study])")
     s.add_argument("--csv", metavar="PATH",
                    help="also write CSV (one row per study point and case); '-' for stdout only")
     s.add_argument("--xlsx", metavar="PATH", help="also write a workbook with the Study sheet and its chart")
