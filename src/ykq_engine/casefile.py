@@ -150,7 +150,7 @@ def dumps_case(case: Case, base_dir=None) -> str:
 def save_case(case: Case, path) -> Path:
     """Validate and write the case as TOML, atomically; a wheel/rail pair's files are named
     relative to the file's folder."""
-    problems = validate(case)
+    problems = validate(case) + settings_problems(case)  # a file it writes must load again
     if problems:
         raise CaseError(problems)
     base = Path(os.path.abspath(path)).parent

@@ -176,7 +176,9 @@ def _count_problem(count) -> str | None:
 
 
 def _finite_problem(v) -> str | None:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        return "must be a number"
+    if not math.isfinite(v):
         return "must be a finite number"
     return None
 
@@ -657,8 +659,10 @@ def radius_speed_map_steps(case: Case, radii_m, speeds_kmh, chunk_radii: int = M
         yield k + 1, total
     if len(parts) == 1:
         return parts[0]
-    joined: dict[str, Any] = {name: np.concatenate([getattr(p, name) for p in parts], axis=0) for name in _GRID_PER_RADIUS}
-    joined.update({name: np.concatenate([getattr(p, name) for p in parts], axis=1) for name in _GRID_PER_CASE_RADIUS})
+    def join(name: str, axis: int) -> np.ndarray:
+        return np.concatenate([getattr(p, name) for p in parts], axis=axis)
+    joined: dict[str, Any] = {name: join(name, 0) for name in _GRID_PER_RADIUS}
+    joined.update({name: join(name, 1) for name in _GRID_PER_CASE_RADIUS})
     return replace(parts[0], **joined)
 
 

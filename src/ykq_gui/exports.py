@@ -1,5 +1,5 @@
-"""The main window's exports: the two diagrams as PNG or SVG and the Excel workbook
-(``ykq_engine.report``). An export is refused unless the shown result is the current case's.
+"""The main window's exports: the two diagrams as PNG or SVG, the Excel workbook and the study
+workbook (``ykq_engine.report``). An export is refused unless the shown result is the current case's.
 A diagram is drawn apart for its picture (``ResultPlots.export_plot``): fonts and pens scaled
 to ``EXPORT_WIDTH_PX``, the case name, radius and method in the title, no hover cursor."""
 
@@ -142,6 +142,33 @@ class Exports:
             out = report.write_workbook(w.result, path, case_file=w.doc.path)
         except (OSError, ImportError, ValueError) as exc:
             QMessageBox.critical(w, "Export Excel", str(exc))
+            return False
+        w.statusBar().showMessage(f"Exported {out}", 5000)
+        return True
+
+    def export_study(self, path=None) -> bool:
+        """The Study tab's result as a workbook (``report.write_study_workbook``); refused while
+        the tab has no result of the current case."""
+        w = self.win
+        w.commit_pending(keep_focus=True)
+        tab = w.study
+        if tab.result is None or tab.busy or tab.result.study.case != w.doc.case:
+            QMessageBox.warning(w, "Export study", "The Study tab has no result of this case: run the study "
+                                "(Study tab, Run) and export when it has finished.")
+            return False
+        if path is None:
+            start = (w.doc.path.with_name(w.doc.path.stem + "-study.xlsx") if w.doc.path
+                     else Path(w.files.last_dir()) / "ykq-study.xlsx")
+            path, _ = QFileDialog.getSaveFileName(w, "Export study workbook", str(start), "Excel workbook (*.xlsx)")
+            if not path:
+                return False
+            if not Path(path).suffix:
+                path += ".xlsx"
+        try:
+            from ykq_engine import report
+            out = report.write_study_workbook(tab.result, path, case_file=w.doc.path)
+        except (OSError, ImportError, ValueError) as exc:
+            QMessageBox.critical(w, "Export study", str(exc))
             return False
         w.statusBar().showMessage(f"Exported {out}", 5000)
         return True

@@ -78,9 +78,20 @@ class FieldSpin(QAbstractSpinBox):
     def __init__(self, key: str, parent=None):
         super().__init__(parent)
         self.key = key
-        spec = FIELDS[spec_key(key)]
         self.setObjectName(key)
-        self._minimum, self._maximum = spec.minimum, MAXIMA.get(spec.key, spec.maximum)
+        self._shown = ""
+        self.set_spec(key)
+        self.setAccelerated(True)
+        self.setKeyboardTracking(False)
+        self.setSizePolicy(QSizePolicy.Preferred, QSizePolicy.Fixed)  # may shrink to the text shown
+        self.editingFinished.connect(self._commit_text)
+
+    def set_spec(self, key: str) -> None:
+        """Take the unit, range, decimals, step and tooltip of ``key`` (the field's own key,
+        or the input a study's range field is about); ``self.key`` and the name stay."""
+        spec = FIELDS[spec_key(key)]
+        assert spec.minimum is not None and spec.maximum is not None
+        self._minimum, self._maximum = float(spec.minimum), float(MAXIMA.get(spec.key, spec.maximum))
         self._base_decimals = _DECIMALS.get(spec.key, 3)
         self._decimals = self._base_decimals
         span = self._maximum - self._minimum
@@ -90,10 +101,7 @@ class FieldSpin(QAbstractSpinBox):
         self._shown = self._format(self._value)
         self.lineEdit().setText(self._shown)
         self.setToolTip(tooltip(key))
-        self.setAccelerated(True)
-        self.setKeyboardTracking(False)
-        self.setSizePolicy(QSizePolicy.Preferred, QSizePolicy.Fixed)  # may shrink to the text shown
-        self.editingFinished.connect(self._commit_text)
+        self.updateGeometry()
 
     # -- the QDoubleSpinBox-like interface -------------------------------------------------
     def value(self) -> float:

@@ -46,6 +46,10 @@ LABELS = {
     "limits.flange_friction": "Flange friction \u03bc",
     "limits.yq_limit": "Y/Q limit",
     "limits.prudhomme_alpha": "Prud'homme \u03b1",
+    "study.key": "Study: swept input",
+    "study.start": "Study: from",
+    "study.stop": "Study: to",
+    "study.count": "Study: values",
 }
 
 #: the check box text of a field the engine derives unless it is given

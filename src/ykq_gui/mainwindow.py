@@ -1,5 +1,5 @@
-"""The main window: forms on the left; the two diagrams and, on tabs below them, the results
-table and the verdict on the right.
+"""The main window: forms on the left; on the right two tabs: "Over the speed" (the two diagrams
+and, on tabs below them, the results table and the verdict) and "Study" (``study_tab``).
 
 Every committed edit becomes one undoable command on the ``CaseDocument``; the document's
 ``changed`` signal refreshes the forms and asks the ``Computer`` for a new sweep, whose result
@@ -21,6 +21,7 @@ from PySide6.QtWidgets import (
     QMessageBox,
     QSizePolicy,
     QSplitter,
+    QTabWidget,
     QVBoxLayout,
     QWidget,
 )
@@ -37,6 +38,7 @@ from .forms import CaseForms
 from .labels import problem_text
 from .plots import ResultPlots, method_text
 from .results_table import ResultsTable
+from .study_tab import StudyTab
 from .verdict import ResultsTabs, verdict_word
 
 STYLE = """
@@ -86,8 +88,18 @@ class MainWindow(QMainWindow):
         self.right.setStretchFactor(1, 2)
         self.main_split = QSplitter(Qt.Horizontal, self)
         self.main_split.setObjectName("splitter.main")
+        self.study = StudyTab(self)  # the worst Y/Q against a swept input (docs/study.md)
+        self.views = QTabWidget(self)
+        self.views.setObjectName("views")
+        self.views.setDocumentMode(True)
+        self.views.addTab(self.right, "Over the speed")
+        self.views.addTab(self.study, "Study")
+        self.views.setTabToolTip(0, "Y\u2081 and Y/Q against the speed at the case's radius, the results table "
+                                    "and the verdict")
+        self.views.setTabToolTip(1, "The worst Y/Q over the speeds against a swept input (radius, coupling force, "
+                                    "any numeric input), and a heat map over radius \u00d7 speed")
         self.main_split.addWidget(left)
-        self.main_split.addWidget(self.right)
+        self.main_split.addWidget(self.views)
         self.main_split.setStretchFactor(0, 0)
         self.main_split.setStretchFactor(1, 1)
         self.setCentralWidget(self.main_split)
@@ -99,6 +111,8 @@ class MainWindow(QMainWindow):
         self.forms.addRequested.connect(self.doc.add_coupling)
         self.forms.removeRequested.connect(self.doc.remove_coupling)
         self.forms.profileRequested.connect(self.doc.set_profile)
+        self.study.edited.connect(self._edited)
+        self.study.keyChanged.connect(lambda new, text: self.doc.push(new, text))
         self.forms.profileError.connect(lambda msg: QMessageBox.warning(self, "Wheel profile", msg))
         self.doc.changed.connect(self._case_changed)
         self.doc.pathChanged.connect(self._update_title)
@@ -144,6 +158,8 @@ class MainWindow(QMainWindow):
         self._action(m, "Export Y/Q plot (PNG/SVG)\u2026", lambda: x.export_plot("YQ"), None,
                      "action.export_yq")
         self._action(m, "Export &Excel workbook\u2026", x.export_excel, None, "action.export_excel")
+        self._action(m, "Export &study workbook\u2026", x.export_study, None, "action.export_study",
+                     "The Study tab's result as a workbook: the Study sheet with its chart, and the inputs")
         m.addSeparator()
         self._action(m, "&Quit", self.close, QKeySequence.Quit, "action.quit")
         e = self.menuBar().addMenu("&Edit")
@@ -184,6 +200,7 @@ class MainWindow(QMainWindow):
         case = self.doc.case
         self.forms.refresh(case, self._derive(case))
         self.computer.request(case)
+        self.study.set_case(case)
 
     def _computed(self, generation, case, result, problems, error, verdict=None) -> None:
         self.problems = problems or []
@@ -308,4 +325,5 @@ class MainWindow(QMainWindow):
             return
         self.save_settings()
         self.computer.shutdown()  # no sweep left running into a deleted window
+        self.study.shutdown()
         event.accept()

@@ -1,0 +1,531 @@
+"""The Study tab (docs/study.md): the worst flanging-wheel Y/Q against one swept input for every
+coupling case, with the limit lines and the crossings labelled, and a heat map of Y/Q flange
+over radius x speed with the limit as a contour line, a colour bar and a hover read-out.
+
+The study is part of the case (``[study]``: key, start, stop, count), so its settings are
+edited through the document like every input: undoable, saved with the file.
+
+How it stays out of the way of editing: the engine gives the study as steps
+(``ykq_engine.study.study_steps``, then ``radius_speed_map_steps`` for the heat map), and
+``StepRunner`` runs them on the GUI thread, as many as fit in ``SLICE_S`` per turn of the event
+loop (one step is one chunk of ``GUI_CHUNK_POINTS`` points or one value of a looped input:
+some 5-50 ms). Every event (typing, the other tab's sweep, Cancel) is handled between two
+turns; no thread shares the interpreter with the window. Cancel closes the generator: nothing
+is left running and the previous result stays as it was. A progress bar with Cancel shows for
+a study still running after ``PROGRESS_DELAY_MS``.
+
+With "Run after each edit" (the default) an edit of the case starts the study again (the
+running one is dropped) while the tab is shown; a hidden tab runs when it is shown again.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import QObject, QRectF, Qt, QTimer, Signal
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QComboBox,
+    QHBoxLayout,
+    QLabel,
+    QProgressBar,
+    QPushButton,
+    QSpinBox,
+    QSplitter,
+    QVBoxLayout,
+    QWidget,
+)
+
+from ykq_engine import CaseError
+from ykq_engine.case import format_problem, parse_coupling_key
+from ykq_engine.study import (
+    MAP_CHUNK_RADII,
+    MAP_RADII,
+    MAX_COUNT,
+    RADIUS_KEY,
+    default_range,
+    heat_map_axes,
+    numeric_keys,
+    radius_speed_map_steps,
+    settings_problems,
+    settings_study,
+    study_steps,
+)
+
+from .fields import FieldSpin
+from .labels import label
+from .plots import curve_style
+
+PROGRESS_DELAY_MS = 500
+#: the engine's chunk for the GUI: about 40 ms a step (docs/study.md, "Speed")
+GUI_CHUNK_POINTS = 25_000
+#: steps run per turn of the event loop until this much time has passed
+SLICE_S = 0.03
+MAP_NOTE = "Blank: V > V_max(R), or no single admissible contact state. Red line: the Y/Q limit."
+LIMIT_COLOURS = {"Nadal": "#000000", "Y/Q limit": "#d50000"}
+
+
+def study_job(study):
+    """The study, then its heat map, as one step generator: yields (done, total) with the heat
+    map's steps counted in; returns (StudyResult, GridResult or None, the map's problems)."""
+    map_steps = -(-MAP_RADII // MAP_CHUNK_RADII)
+    steps, total = study_steps(study, GUI_CHUNK_POINTS), 0
+    while True:
+        try:
+            done, total = next(steps)
+        except StopIteration as stop:
+            result = stop.value
+            break
+        yield done, total + map_steps
+    try:
+        radii, speeds = heat_map_axes(study)
+        steps = radius_speed_map_steps(study.case, radii, speeds)
+        while True:
+            try:
+                done, _ = next(steps)
+            except StopIteration as stop:
+                return result, stop.value, []
+            yield total + done, total + map_steps
+    except CaseError as exc:  # the study stands without its map (a radius the case cannot take)
+        return result, None, list(exc.problems)
+
+
+class StepRunner(QObject):
+    """Runs a step generator on the GUI thread, ``SLICE_S`` of steps per turn of the event loop.
+    ``finished(value, error)``: value the generator's result (None unless it ended); error None,
+    a list of problems (a CaseError), "cancelled" or a message."""
+
+    progress = Signal(int, int)
+    finished = Signal(object, object)
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self._steps = None
+        self._timer = QTimer(self)
+        self._timer.setInterval(0)
+        self._timer.timeout.connect(self._tick)
+
+    @property
+    def busy(self) -> bool:
+        return self._steps is not None
+
+    def start(self, steps) -> None:
+        """Run ``steps``; one still running is dropped without a ``finished``."""
+        self.stop()
+        self._steps = steps
+        self._timer.start()
+
+    def cancel(self) -> None:
+        if self.busy:
+            self.stop()
+            self.finished.emit(None, "cancelled")
+
+    def stop(self) -> None:
+        """Drop the running generator without a ``finished``."""
+        self._timer.stop()
+        if self._steps is not None:
+            self._steps.close()
+        self._steps = None
+
+    def _tick(self) -> None:
+        t0 = time.perf_counter()
+        step = None
+        try:
+            while time.perf_counter() - t0 < SLICE_S:
+                step = next(self._steps)
+        except StopIteration as stop:
+            self._end(stop.value, None)
+            return
+        except CaseError as exc:
+            self._end(None, list(exc.problems))
+            return
+        except Exception as exc:  # an engine failure must not take the window down
+            self._end(None, f"the engine failed on this study: {type(exc).__name__}: {exc}")
+            return
+        if step is not None:
+            self.progress.emit(*step)
+
+    def _end(self, value, error) -> None:
+        self._timer.stop()
+        self._steps = None
+        self.finished.emit(value, error)
+
+
+class RangeSpin(FieldSpin):
+    """``study.start`` / ``study.stop``: a number field with the unit and range of the swept input."""
+
+    def __init__(self, name: str, swept_key: str, parent=None):
+        super().__init__(swept_key, parent)
+        self.key = name
+        self.setObjectName(name)
+
+
+def key_text(key: str) -> str:
+    """A swept input as the combo box lists it: "Curve radius R  (track.radius_m)"."""
+    ck = parse_coupling_key(key)
+    name = f"{label(key)} of case ({ck[0] + 1})" if ck is not None else label(key)
+    return f"{name}  ({key})"
+
+
+class StudyTab(QWidget):
+    """The study settings of the document's case, Run / Cancel, the line plot and the heat map."""
+
+    #: a study ended: shown, cancelled or refused
+    finished = Signal()
+    #: (key, value, stepped): an edit of a study setting, for the document
+    edited = Signal(str, object, bool)
+    #: (new case, undo text): a new swept input with its default range, one undo step
+    keyChanged = Signal(object, str)
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.setObjectName("study.tab")
+        self.case = None
+        self.result = None  # the last complete StudyResult
+        self.map = None  # its GridResult (None: no map)
+        self.map_problems: list = []
+        self._running_case = None
+        self._stale = False
+        self.runner = StepRunner(self)
+        self.runner.progress.connect(self._progress)
+        self.runner.finished.connect(self._done)
+        self._delay = QTimer(self)
+        self._delay.setSingleShot(True)
+        self._delay.timeout.connect(self._show_progress)
+        self._again = QTimer(self)  # several edits in one turn: one run
+        self._again.setSingleShot(True)
+        self._again.setInterval(0)
+        self._again.timeout.connect(self.run)
+        self._build()
+
+    # --- widgets ------------------------------------------------------------------------
+    def _build(self) -> None:
+        self.key = QComboBox(objectName="study.key")
+        self.key.setToolTip("The input the study sweeps (any numeric input of the case)")
+        self.key.activated.connect(self._key_chosen)
+        self.start = RangeSpin("study.start", RADIUS_KEY, self)
+        self.stop = RangeSpin("study.stop", RADIUS_KEY, self)
+        self.count = QSpinBox(objectName="study.count", minimum=1, maximum=MAX_COUNT)
+        self.count.setKeyboardTracking(False)
+        self.count.setToolTip(f"Values of the swept input, evenly spaced from start to stop (1 to {MAX_COUNT})")
+        for w in (self.start, self.stop):
+            w.committed.connect(self.edited)
+        self.count.valueChanged.connect(lambda n: self.edited.emit("study.count", int(n), False))
+        self.run_button = QPushButton("Run", objectName="study.run")
+        self.run_button.setToolTip("Run the study of the current case")
+        self.run_button.clicked.connect(self.run)
+        self.live = QCheckBox("Run after each edit", objectName="study.live")
+        self.live.setChecked(True)
+        self.live.setToolTip("Run the study again after every edit of the case while this tab is shown "
+                             "(a running study is dropped)")
+        self.live.toggled.connect(lambda on: on and self._stale and self._run_soon())
+        self.progress = QProgressBar(objectName="study.progress")
+        self.progress.setMaximumWidth(200)
+        self.progress.setFormat("%v / %m steps")
+        self.cancel_button = QPushButton("Cancel", objectName="study.cancel")
+        self.cancel_button.clicked.connect(self.runner.cancel)
+        self.progress.hide()
+        self.cancel_button.hide()
+        self.map_case = QComboBox(objectName="study.map_case")
+        self.map_case.setToolTip("The coupling case the heat map shows")
+        self.map_case.currentIndexChanged.connect(self._draw_map)
+
+        bar = QHBoxLayout()
+        for text, w in (("Swept input", self.key), ("from", self.start), ("to", self.stop), ("values", self.count)):
+            bar.addWidget(QLabel(text))
+            bar.addWidget(w)
+        bar.addWidget(self.run_button)
+        bar.addWidget(self.live)
+        bar.addWidget(self.progress)
+        bar.addWidget(self.cancel_button)
+        bar.addStretch(1)
+        self.status = QLabel(objectName="study.status")
+        self.status.setWordWrap(True)
+        self.status.setTextInteractionFlags(Qt.TextSelectableByMouse)
+
+        self.line_plot = pg.PlotWidget(objectName="study.line_plot")
+        lp = self.line_plot.getPlotItem()
+        lp.showGrid(x=True, y=True, alpha=0.25)
+        lp.setLabel("left", "worst Y/Q flange [\u2013]  (> 0: flange pressed on its rail)")
+        lp.setTitle("Worst flanging-wheel Y/Q over the speeds V \u2264 V_max", size="9pt")
+        self.legend = lp.addLegend(offset=(-10, 10))
+        self.map_plot = pg.PlotWidget(objectName="study.map_plot")
+        mp = self.map_plot.getPlotItem()
+        mp.setLabel("bottom", "curve radius R [m]")
+        mp.setLabel("left", "speed V [km/h]")
+        self.image = pg.ImageItem(axisOrder="col-major")
+        mp.addItem(self.image)
+        self.colour_bar = pg.ColorBarItem(values=(0.0, 1.0), colorMap=pg.colormap.get("viridis"),
+                                          label="Y/Q flange [\u2013]", interactive=False)
+        self.colour_bar.setImageItem(self.image, insert_in=mp)
+        self.isocurve = pg.IsocurveItem(level=0.8, pen=pg.mkPen("#ff1744", width=2.5))
+        self.isocurve.setParentItem(self.image)
+        self.readout = QLabel(MAP_NOTE, objectName="study.readout")
+        self.readout.setToolTip("The heat map's value under the cursor")
+        self.map_plot.scene().sigMouseMoved.connect(self._hover)
+        map_bar = QHBoxLayout()
+        map_bar.addWidget(QLabel("Heat map of"))
+        map_bar.addWidget(self.map_case, 1)
+        right = QWidget()
+        rl = QVBoxLayout(right)
+        rl.setContentsMargins(0, 0, 0, 0)
+        rl.addLayout(map_bar)
+        rl.addWidget(self.map_plot, 1)
+        rl.addWidget(self.readout)
+        split = QSplitter(Qt.Horizontal)
+        split.addWidget(self.line_plot)
+        split.addWidget(right)
+        split.setSizes([600, 600])
+        split.setChildrenCollapsible(False)
+        layout = QVBoxLayout(self)
+        layout.addLayout(bar)
+        layout.addWidget(split, 1)
+        layout.addWidget(self.status)
+
+    # --- the case ----------------------------------------------------------------------
+    def set_case(self, case) -> None:
+        """The document's case changed: show its study settings; run again (``live``) or mark the
+        result stale."""
+        self.case = case
+        keys = numeric_keys(case)
+        if [self.key.itemData(i) for i in range(self.key.count())] != keys:
+            self.key.blockSignals(True)
+            self.key.clear()
+            for k in keys:
+                self.key.addItem(key_text(k), k)
+            self.key.blockSignals(False)
+        st = case.study
+        i = self.key.findData(st.key)
+        self.key.setCurrentIndex(i)
+        if isinstance(st.key, str) and st.key in keys:
+            for w in (self.start, self.stop):
+                if w.toolTip() != self._tip(st.key, w.key):
+                    w.set_spec(st.key)
+                    w.setToolTip(self._tip(st.key, w.key))
+        self.start.show_value(st.start)
+        self.stop.show_value(st.stop)
+        if isinstance(st.count, int) and not isinstance(st.count, bool):
+            self.count.blockSignals(True)
+            self.count.setValue(st.count)
+            self.count.blockSignals(False)
+        problems = settings_problems(case)
+        for w in (self.key, self.start, self.stop, self.count):
+            bad = [m for k, _v, m in problems if k == w.objectName()]
+            w.setProperty("invalid", bool(bad))
+            w.setToolTip(w.toolTip().split("<br><b>problem:")[0] + (f"<br><b>problem:</b> {bad[0]}" if bad else ""))
+            w.style().unpolish(w)
+            w.style().polish(w)
+        shown_case = self._running_case if self.runner.busy else (self.result.study.case if self.result else None)
+        if case != shown_case:
+            self._stale = True
+            if self.live.isChecked() and self.isVisible():
+                self._run_soon()
+            elif self.result is not None and not self.runner.busy:
+                self.status.setText("The case has changed since this study: Run to update it.\n" + self._summary())
+
+    @staticmethod
+    def _tip(key: str, name: str) -> str:
+        return f"<b>{name}</b><br>{'First' if name.endswith('start') else 'Last'} value of {key_text(key)}"
+
+    def _key_chosen(self, index: int) -> None:
+        key = self.key.itemData(index)
+        if self.case is None or key == self.case.study.key:
+            return
+        lo, hi = default_range(self.case, key)
+        new = self.case.set("study.key", key).set("study.start", lo).set("study.stop", hi)
+        self.keyChanged.emit(new, f"{label('study.key')} = {key}")
+
+    def showEvent(self, event) -> None:
+        super().showEvent(event)
+        if self._stale and self.live.isChecked() and self.case is not None:
+            self._run_soon()
+
+    def _run_soon(self) -> None:
+        self._again.start()
+
+    # --- running ------------------------------------------------------------------------
+    @property
+    def busy(self) -> bool:
+        return self.runner.busy
+
+    def run(self) -> None:
+        """Start the study of the current case (a running one is dropped)."""
+        if self.case is None:
+            return
+        problems = settings_problems(self.case)
+        if problems:
+            self._refused(problems)
+            return
+        self._stale = False
+        self._running_case = self.case
+        self.progress.setValue(0)
+        self._delay.start(PROGRESS_DELAY_MS)
+        self.runner.start(study_job(settings_study(self.case)))
+
+    def cancel(self) -> None:
+        self.runner.cancel()
+
+    def shutdown(self) -> None:
+        """The window closes: drop a running study without a word."""
+        self._again.stop()
+        self._delay.stop()
+        self.runner.stop()
+
+    def _show_progress(self) -> None:
+        if self.busy:
+            self.progress.show()
+            self.cancel_button.show()
+            self.status.setText("computing the study \u2026")
+
+    def _progress(self, done: int, total: int) -> None:
+        self.progress.setMaximum(total)
+        self.progress.setValue(done)
+
+    def _done(self, value, error) -> None:
+        self._delay.stop()
+        self.progress.hide()
+        self.cancel_button.hide()
+        case, self._running_case = self._running_case, None
+        if value is not None:
+            self.result, self.map, self.map_problems = value
+            self._stale = case != self.case
+            self._draw()
+            self.status.setStyleSheet("")
+            self.status.setText(self._summary())
+        elif isinstance(error, list):
+            self._refused(error)
+        else:
+            self._stale = True
+            self.status.setStyleSheet("")
+            self.status.setText(f"Study {error}" + ("; the previous result is kept." if self.result else "."))
+        self.finished.emit()
+
+    def _refused(self, problems) -> None:
+        self.status.setText("Study refused: " + "; ".join(format_problem(*p) for p in problems)
+                            + ("; the previous result is kept." if self.result is not None else "."))
+        self.status.setStyleSheet("color: #b71c1c;")
+        self.finished.emit()
+
+    # --- drawing ------------------------------------------------------------------------
+    def _summary(self) -> str:
+        r = self.result
+        if r is None:
+            return ""
+        a = r.study.axes[0]
+        lines = [x.text for x in r.crossings if x.limit_name != "Prud'homme"] or [
+            f"No Y/Q limit is crossed over {a.key} = {a.start:g} \u2026 {a.stop:g}."]
+        lines += [x.text for x in r.crossings if x.limit_name == "Prud'homme"]
+        if any(np.any(~c.all_admissible) for c in r.cases):
+            lines.append("Hollow markers: a study point with a speed that has no single admissible contact state "
+                         "(not assessable there; the worst value is over the other speeds).")
+        if self.map_problems:
+            lines.append("No heat map: " + "; ".join(format_problem(*p) for p in self.map_problems))
+        return "\n".join(lines)
+
+    def _fill_map_cases(self) -> None:
+        labels = [f"({c.number}) {c.label}" for c in self.result.cases]
+        if [self.map_case.itemText(i) for i in range(self.map_case.count())] != labels:
+            self.map_case.blockSignals(True)
+            self.map_case.clear()
+            self.map_case.addItems(labels)
+            self.map_case.setCurrentIndex(len(labels) - 1)  # the paper's worst case, (4)
+            self.map_case.blockSignals(False)
+
+    def _draw(self) -> None:
+        r = self.result
+        a = r.study.axes[0]
+        x = r.values[0]
+        lp = self.line_plot.getPlotItem()
+        lp.clear()
+        self.legend.clear()
+        unit = a.unit if a.unit not in ("", "-") else ""
+        lp.setLabel("bottom", f"{key_text(a.key)}" + (f" [{unit}]" if unit else ""))
+        top = 0.0
+        for c in r.cases:
+            colour, style = curve_style(c.number)
+            y = c.YQ_flange
+            lp.plot(x, y, pen=pg.mkPen(colour, width=2, style=style), name=f"({c.number}) {c.label}",
+                    connect="finite", symbol="o" if x.size <= 60 else None, symbolSize=4, symbolPen=colour,
+                    symbolBrush=colour)
+            bad = ~c.all_admissible & np.isfinite(y)
+            if np.any(bad):
+                lp.plot(x[bad], y[bad], pen=None, symbol="o", symbolSize=9, symbolBrush=None,
+                        symbolPen=pg.mkPen(colour, width=1.5))
+            if np.any(np.isfinite(y)):
+                top = max(top, float(np.nanmax(y)))
+        for name, values in (("Nadal", r.nadal), ("Y/Q limit", r.yq_limit)):
+            colour = LIMIT_COLOURS[name]
+            lp.plot(x, values, pen=pg.mkPen(colour, width=1.5, style=Qt.DashLine))
+            text = pg.TextItem(f"{name} {values[0]:.2f}", color=colour, anchor=(0, 1))
+            text.setPos(float(np.min(x)), float(values[0]))
+            lp.addItem(text)
+            top = max(top, float(np.max(values)))
+        span = float(np.ptp(x)) or 1.0
+        for cr in r.crossings:
+            if cr.limit_name == "Prud'homme":
+                continue
+            colour, _ = curve_style(cr.number)
+            lp.plot([cr.value], [cr.limit], pen=None, symbol="x", symbolSize=13, symbolPen=pg.mkPen(colour, width=2.5))
+            right = (cr.value - float(np.min(x))) > 0.6 * span
+            t = pg.TextItem(f"({cr.number}) " + cr.text.split(": ", 1)[1].replace("Y/Q flange ", ""), color=colour,
+                            anchor=(1.0 if right else 0.0, 1.2))
+            t.setPos(cr.value, cr.limit)
+            lp.addItem(t)
+        lp.setXRange(float(np.min(x)), float(np.max(x)) if span > 0 else float(np.min(x)) + 1.0, padding=0.02)
+        low = min(0.0, self._lowest())
+        # head room above the highest line for the legend (one row per case)
+        lp.setYRange(low, top + (top - low) * (0.08 + 0.055 * len(r.cases)) + 0.02, padding=0)
+        self._fill_map_cases()
+        self._draw_map()
+
+    def _lowest(self) -> float:
+        lows = [float(np.nanmin(c.YQ_flange)) for c in self.result.cases if np.any(np.isfinite(c.YQ_flange))]
+        return min(lows) * 1.1 if lows else 0.0
+
+    def _draw_map(self, *_) -> None:
+        mp = self.map_plot.getPlotItem()
+        if self.map is None or self.result is None:
+            self.image.clear()
+            self.isocurve.setData(None)
+            self._map_data = None
+            if self.map_problems:
+                mp.setTitle("No heat map (see below)", size="9pt")
+            return
+        g = self.map
+        k = max(0, self.map_case.currentIndex())
+        yq = np.where(g.admissible, g.YQ_flange[k], np.nan)
+        self._map_data = yq
+        r, v = g.radius_m, g.speed_kmh
+        limit = float(self.result.yq_limit.flat[0])
+        finite = yq[np.isfinite(yq)]
+        hi = max(float(finite.max()) if finite.size else 1.0, limit * 1.05)
+        lo = min(0.0, float(finite.min()) if finite.size else 0.0)
+        self.image.setImage(yq, autoLevels=False, levels=(lo, hi))
+        dr = (float(r[-1] - r[0]) / max(r.size - 1, 1)) or 1.0
+        dv = (float(v[-1] - v[0]) / max(v.size - 1, 1)) or 1.0
+        self.image.setRect(QRectF(float(r[0]) - dr / 2, float(v[0]) - dv / 2, dr * r.size, dv * v.size))
+        self.colour_bar.setLevels((lo, hi))
+        self.isocurve.setData(np.nan_to_num(yq, nan=-math.inf if lo < 0 else -1.0))
+        self.isocurve.setLevel(limit)
+        mp.setTitle(f"Y/Q flange of case {self.map_case.currentText().split(' ')[0]}; red line: {limit:g}", size="9pt")
+
+    def _hover(self, pos) -> None:
+        if self.map is None or getattr(self, "_map_data", None) is None:
+            return
+        p = self.map_plot.getPlotItem().vb.mapSceneToView(pos)
+        r, v = self.map.radius_m, self.map.speed_kmh
+        if not (r[0] <= p.x() <= r[-1] and v[0] <= p.y() <= v[-1]):
+            self.readout.setText(MAP_NOTE)
+            return
+        i, j = int(np.abs(r - p.x()).argmin()), int(np.abs(v - p.y()).argmin())
+        value = self._map_data[i, j]
+        if np.isfinite(value):
+            text = f"Y/Q flange {value:.3f}"
+        elif v[j] > self.map.vmax_kmh[i]:
+            text = f"beyond V_max = {self.map.vmax_kmh[i]:.1f} km/h"
+        else:
+            text = "not assessable (no single admissible contact state)"
+        self.readout.setText(f"R = {r[i]:.1f} m, V = {v[j]:.1f} km/h: {text}")

@@ -1,0 +1,215 @@
+"""The Study tab (ykq_gui.study_tab, docs/study.md): the engine's study numbers on screen, the
+settings edited through the document (undo, file), Cancel that keeps the window responsive and
+the previous result, refusals with the engine's message, and the study workbook export."""
+
+import time
+
+import numpy as np
+import openpyxl
+import pytest
+from PySide6.QtCore import QPointF, Qt, QTimer
+from PySide6.QtWidgets import QMessageBox
+
+import ykq_engine
+from ykq_engine.study import MAP_RADII, MAP_SPEEDS, numeric_keys, run_study, settings_study
+from ykq_gui import study_tab
+
+from .helpers import widget
+
+
+def _study(window, qtbot, timeout=60000):
+    """Show the Study tab and wait for the study it starts."""
+    tab = window.study
+    if window.views.currentWidget() is tab and not tab.busy and not tab._again.isActive():
+        with qtbot.waitSignal(tab.finished, timeout=timeout):
+            tab.run()
+        return tab
+    with qtbot.waitSignal(tab.finished, timeout=timeout):
+        window.views.setCurrentWidget(tab)
+    return tab
+
+
+def _type(qtbot, spin, text):
+    spin.setFocus()
+    spin.lineEdit().selectAll()
+    qtbot.keyClicks(spin.lineEdit(), text)
+    qtbot.keyClick(spin.lineEdit(), Qt.Key_Return)
+
+
+def test_a_radius_study_shows_the_engine_numbers_the_crossings_and_the_heat_map(window, qtbot, tmp_path):
+    window.doc.edit("wagon.pitch_m", 4.0)
+    window.doc.edit("study.count", 26)
+    tab = _study(window, qtbot)
+    direct = run_study(settings_study(window.doc.case))
+    assert tab.result.study.case == window.doc.case
+    for shown, engine in zip(tab.result.cases, direct.cases):
+        np.testing.assert_allclose(shown.YQ_flange, engine.YQ_flange, rtol=0, atol=1e-12)
+    # the crossing of docs/study.md (a = 4 m, 26 radii), labelled in the status and on the plot
+    text = "(4) maximum initial screw tightening: Y/Q flange exceeds 0.8 (Y/Q limit) above R = 313 m"
+    assert text in [c.text for c in direct.crossings]
+    assert text in tab.status.text()
+    labels = [i.toPlainText() for i in tab.line_plot.getPlotItem().items if hasattr(i, "toPlainText")]
+    assert "(4) exceeds 0.8 (Y/Q limit) above R = 313 m" in labels
+    lines = [i for i in tab.line_plot.getPlotItem().listDataItems() if i.name()]
+    assert [i.name() for i in lines] == [f"({c.number}) {c.label}" for c in direct.cases]
+    x, y = lines[3].getData()
+    np.testing.assert_array_equal(x, direct.values[0])
+    np.testing.assert_allclose(y, direct.cases[3].YQ_flange, rtol=0, atol=1e-12)
+    # heat map: R 100-350 m (the study's radii) x 0..V_max, case (4), the limit as contour
+    assert tab.map.YQ_flange.shape == (4, MAP_RADII, MAP_SPEEDS)
+    assert (tab.map.radius_m[0], tab.map.radius_m[-1]) == (100.0, 350.0)
+    assert tab.map_case.currentText() == "(4) maximum initial screw tightening"
+    assert tab.isocurve.level == 0.8
+    grid = ykq_engine.sweep_grid(window.doc.case, tab.map.radius_m, tab.map.speed_kmh)
+    shown = tab.image.image
+    np.testing.assert_array_equal(np.isfinite(shown), grid.admissible)
+    np.testing.assert_allclose(shown[grid.admissible], grid.YQ_flange[3][grid.admissible], rtol=0, atol=1e-12)
+    # hover read-out: the value of the nearest grid point, or why there is none
+    vb = tab.map_plot.getPlotItem().vb
+    i, j = 80, 20
+    r, v = tab.map.radius_m[i], tab.map.speed_kmh[j]
+    tab._hover(vb.mapViewToScene(QPointF(r, v)))
+    assert tab.readout.text() == f"R = {r:.1f} m, V = {v:.1f} km/h: Y/Q flange {grid.YQ_flange[3, i, j]:.3f}"
+    tab._hover(vb.mapViewToScene(QPointF(120.0, tab.map.speed_kmh[-5])))
+    assert "beyond V_max = " in tab.readout.text()
+    window.grab().save(str(tmp_path / "study.png"))
+
+
+def test_the_settings_are_inputs_of_the_document_undoable_and_saved(window, qtbot, tmp_path, monkeypatch):
+    tab = _study(window, qtbot)
+    combo = widget(window, "study.key")
+    keys = [combo.itemData(i) for i in range(combo.count())]
+    assert keys == numeric_keys(window.doc.case)
+    assert combo.currentData() == "track.radius_m"
+    i = combo.findData("coupling[4].force_kN")
+    with qtbot.waitSignal(tab.finished, timeout=30000):
+        combo.setCurrentIndex(i)
+        combo.activated.emit(i)  # as a user's choice
+    st = window.doc.case.study
+    # the new key with its default range (F_TLC = 200 kN of the paper's case (4), +-50 %), one undo step
+    assert (st.key, st.start, st.stop, st.count) == ("coupling[4].force_kN", 100.0, 300.0, 51)
+    assert widget(window, "study.start").suffix() == " kN"
+    assert tab.result.study.axes[0].key == "coupling[4].force_kN"
+    assert window.doc.case.name.endswith("(paper, Table 4)")  # a study is not a change of inputs
+    with qtbot.waitSignal(tab.finished, timeout=30000):
+        _type(qtbot, widget(window, "study.stop"), "400")
+    assert window.doc.case.study.stop == 400.0 and tab.result.study.axes[0].stop == 400.0
+    path = tmp_path / "s.toml"
+    assert window.save_as(path)
+    assert ykq_engine.load_case(path).study == window.doc.case.study
+    window.doc.undo_stack.undo()
+    window.doc.undo_stack.undo()
+    assert window.doc.case.study == ykq_engine.StudySettings()
+    assert combo.currentData() == "track.radius_m" and widget(window, "study.start").value() == 100.0
+    asked = []
+    monkeypatch.setattr(QMessageBox, "question",
+                        staticmethod(lambda *a, **k: asked.append(a[2]) or QMessageBox.Discard))
+    assert window.open_file(path)
+    assert len(asked) == 1  # the undone study edits are changes: save them?
+    assert combo.currentData() == "coupling[4].force_kN" and widget(window, "study.stop").value() == 400.0
+
+
+def test_cancel_keeps_the_window_responsive_and_the_previous_result(window, qtbot, monkeypatch):
+    tab = _study(window, qtbot)
+    previous = tab.result
+    previous_yq = previous.cases[3].YQ_flange.copy()
+    tab.live.setChecked(False)
+    # a looped input: one vectorised solve per value, about 6 ms each: 30 s for 5000 values
+    window.doc.push(window.doc.case.set("study.key", "wagon.pitch_m").set("study.start", 4.0)
+                    .set("study.stop", 10.0).set("study.count", 5000), "long study")
+    assert not tab.busy  # not live: the edit only marks the result stale
+    assert "The case has changed since this study" in tab.status.text()
+    t0 = time.perf_counter()
+    tab.run()
+    assert tab.busy
+    qtbot.waitUntil(lambda: tab.progress.isVisible(), timeout=5000)
+    assert time.perf_counter() - t0 >= 0.45  # shown only for a study still running after 0.5 s
+    assert tab.cancel_button.isVisible()
+    # the window goes on while the study runs: a 10 ms timer fires within a slice, edits go through
+    fired = []
+    t1 = time.perf_counter()
+    QTimer.singleShot(10, lambda: fired.append(time.perf_counter() - t1))
+    qtbot.waitUntil(lambda: bool(fired), timeout=2000)
+    assert fired[0] < 0.2
+    assert window.doc.edit("track.cant_deficiency_mm", 80.0)
+    assert window.wait_for_result() and window.result.case == window.doc.case
+    assert tab.busy  # not live: the running study goes on with the case it started from
+    qtbot.waitUntil(lambda: tab.progress.value() > 0, timeout=5000)
+    assert tab.progress.value() < tab.progress.maximum() == 5000 + 10  # the study's values, then 10 map steps
+    with qtbot.waitSignal(tab.finished, timeout=2000):
+        tab.cancel_button.click()
+    assert not tab.busy and not tab.progress.isVisible() and not tab.cancel_button.isVisible()
+    assert tab.result is previous
+    np.testing.assert_array_equal(tab.result.cases[3].YQ_flange, previous_yq)
+    assert tab.status.text() == "Study cancelled; the previous result is kept."
+    # nothing runs on after the cancel
+    ticks = tab.progress.value()
+    qtbot.wait(200)
+    assert tab.progress.value() == ticks and not tab.runner._timer.isActive()
+
+
+def test_a_bad_study_is_refused_with_the_engine_message_and_the_sweep_goes_on(window, qtbot):
+    tab = _study(window, qtbot)
+    previous = tab.result
+    with qtbot.waitSignal(tab.finished, timeout=30000):
+        _type(qtbot, widget(window, "study.start"), "50")  # kept as typed; the engine judges it
+    assert window.doc.case.study.start == 50.0
+    assert tab.result is previous
+    assert tab.status.text() == ("Study refused: track.radius_m = 50: start: must be between 100 and 350 m; "
+                                 "the previous result is kept.")
+    with qtbot.waitSignal(tab.finished, timeout=30000):
+        _type(qtbot, widget(window, "study.start"), "abc")
+    assert "Study refused: study.start = 'abc': must be a number" in tab.status.text()
+    assert widget(window, "study.start").property("invalid") is True
+    # the case's sweep is not touched by its study settings
+    assert window.wait_for_result() and not window.problems and window.result.case == window.doc.case
+    with qtbot.waitSignal(tab.finished, timeout=30000):
+        _type(qtbot, widget(window, "study.start"), "120")
+    assert widget(window, "study.start").property("invalid") is False
+    assert tab.result.study.axes[0].start == 120.0
+
+
+def test_a_hidden_tab_runs_nothing_and_catches_up_when_shown(window, qtbot):
+    tab = window.study
+    assert window.views.currentIndex() == 0 and tab.result is None
+    window.doc.edit("wagon.pitch_m", 5.0)
+    qtbot.wait(50)
+    assert not tab.busy and tab.result is None
+    tab = _study(window, qtbot)
+    assert tab.result.study.case == window.doc.case
+    # shown and live: an edit runs it again on the new case
+    with qtbot.waitSignal(tab.finished, timeout=30000):
+        window.doc.edit("wagon.pitch_m", 6.0)
+    assert tab.result.study.case.wagon.pitch_m == 6.0
+
+
+def test_export_study_workbook(window, qtbot, tmp_path, monkeypatch):
+    warned = []
+    monkeypatch.setattr(QMessageBox, "warning", staticmethod(lambda *a: warned.append(a[2]) or QMessageBox.Ok))
+    assert not window.exports.export_study(tmp_path / "none.xlsx")  # no study yet
+    assert "no result of this case" in warned[0] and not (tmp_path / "none.xlsx").exists()
+    tab = _study(window, qtbot)
+    out = tmp_path / "study.xlsx"
+    assert window.exports.export_study(out)
+    wb = openpyxl.load_workbook(out)
+    assert "Study" in wb.sheetnames and "Inputs" in wb.sheetnames
+    ws = wb["Study"]
+    found = [row for row in ws.iter_rows(values_only=True) if row and row[0] == 150.0]
+    assert found, "the 150 m row of the chart table"
+    r150 = list(tab.result.values[0]).index(150.0)
+    assert found[0][1] == pytest.approx(float(tab.result.cases[0].YQ_flange[r150]), abs=1e-12)
+
+
+def test_the_map_falls_back_when_the_case_cannot_take_its_radii(window, qtbot, monkeypatch):
+    # a study over a non-radius input: the heat map over Table 1's radii at the base case
+    window.doc.push(window.doc.case.set("study.key", "wagon.pitch_m").set("study.start", 6.0)
+                    .set("study.stop", 10.0).set("study.count", 3), "pitch study")
+    tab = _study(window, qtbot)
+    assert tab.result.study.axes[0].key == "wagon.pitch_m"
+    assert (tab.map.radius_m[0], tab.map.radius_m[-1]) == (100.0, 350.0)
+    assert tab.line_plot.getPlotItem().getAxis("bottom").labelText.startswith("Wheelbase a")
+    monkeypatch.setattr(study_tab, "heat_map_axes", lambda study: (np.array([50.0, 60.0]), np.array([0.0, 10.0])))
+    with qtbot.waitSignal(tab.finished, timeout=30000):
+        tab.run()
+    assert tab.map is None and tab.result.study.axes[0].key == "wagon.pitch_m"
+    assert "No heat map: track.radius_m = 50: start: must be between 100 and 350 m" in tab.status.text()
