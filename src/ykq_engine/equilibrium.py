@@ -61,6 +61,10 @@ CONFIGURATIONS = {
     FREE_INTERIOR: (INTERIOR, NO_CONTACT), TRAILING_EXTERIOR: (NO_CONTACT, EXTERIOR),
     TRAILING_INTERIOR: (NO_CONTACT, INTERIOR), NO_FLANGE: (NO_CONTACT, NO_CONTACT),
 }
+#: flange contacts of axles 1 and 2 by configuration code (NO_CONTACT for NONE, SEVERAL)
+_CONTACTS = np.full((2, len(POSITION_NAMES)), NO_CONTACT)
+for _c, _k in CONFIGURATIONS.items():
+    _CONTACTS[:, _c] = _k
 #: the state whose numbers are returned where several are admissible (the paper's first)
 PRIORITY = (SECANT, ROPE, FREE, ROPE_INTERIOR, SECANT_REVERSED, FREE_INTERIOR,
             TRAILING_EXTERIOR, TRAILING_INTERIOR, NO_FLANGE)
@@ -121,8 +125,17 @@ class AxleState:
 _AXLE_FIELDS = tuple(f.name for f in fields(AxleState))
 
 
-def axle_state(m: Model, p_axle_m, y_c_mm, n_e_kN, n_i_kN, eta_m) -> AxleState:
-    """Creepages and creep forces of one axle at polar distance ``p_axle_m``, displaced y_c."""
+def wheel_load_terms(n_e_kN, n_i_kN, friction):
+    """((N_e^(-1/3), mu_e), (N_i^(-1/3), mu_i)): the parts of the creep forces that depend on the
+    wheel loads only, eqs. (14)-(15) (the same for both axles and every polar distance)."""
+    return tuple((contact.load_exponent(n),  # eq. (14)
+                  contact.friction_coefficient(n, friction))  # eq. (15)
+                 for n in (n_e_kN, n_i_kN))
+
+
+def axle_state(m: Model, p_axle_m, y_c_mm, n_e_kN, n_i_kN, eta_m, load_terms=None) -> AxleState:
+    """Creepages and creep forces of one axle at polar distance ``p_axle_m``, displaced y_c.
+    ``load_terms``: ``wheel_load_terms`` of n_e_kN, n_i_kN (computed here when not given)."""
     s_mm = m.overwidening_mm
     dr_e_mm, dr_i_mm = wheel_delta_r_mm(m.profile, y_c_mm, s_mm)
     dr_e, dr_i = mm_to_m(dr_e_mm), mm_to_m(dr_i_mm)
@@ -148,9 +161,10 @@ def axle_state(m: Model, p_axle_m, y_c_mm, n_e_kN, n_i_kN, eta_m) -> AxleState:
     # shape of dr
     factor_e, factor_i = contact.creep_coefficient_factor(_pair(r + dr_e, r + dr_i), m.rail_head_radius_m,
                                                           m.shear_modulus_kN_m2, m.poisson_ratio)
-    for nu_x, n, factor in ((nu_ex, n_e_kN, factor_e), (nu_ix, n_i_kN, factor_i)):
-        chi = factor * contact.load_exponent(n)  # eq. (14)
-        mu = contact.friction_coefficient(n, m.friction)  # eq. (15)
+    (exp_e, mu_e), (exp_i, mu_i) = wheel_load_terms(n_e_kN, n_i_kN, m.friction) if load_terms is None \
+        else load_terms
+    for nu_x, n, factor, n_exp, mu in ((nu_ex, n_e_kN, factor_e, exp_e, mu_e), (nu_ix, n_i_kN, factor_i, exp_i, mu_i)):
+        chi = factor * n_exp  # eq. (14)
         tau_x, tau_y = creep.saturated_coefficients(chi, mu, nu_x, nu_y)  # eqs. (16)-(17)
         forces.append(creep.creep_forces_kN(tau_x, tau_y, n))  # eq. (18)
     (t_ex, t_ey), (t_ix, t_iy) = forces
@@ -188,6 +202,14 @@ class _Evaluator:
         self.m, self.f, self.m_tlc = m, f_kN, m_tlc_kNm
         self.n_e, self.n_i, self.eta = n_e_kN, n_i_kN, eta_m
         self.f_c = f_c_kN  # lateral force of the couplings at the body centre; None: none
+        self._load_terms = None
+
+    @property
+    def load_terms(self):
+        """``wheel_load_terms`` of the evaluator's wheel loads, computed once."""
+        if self._load_terms is None:
+            self._load_terms = wheel_load_terms(self.n_e, self.n_i, self.m.friction)
+        return self._load_terms
 
     def subset(self, shape, sel) -> "_Evaluator":
         """The evaluator restricted to the points ``sel`` (a boolean mask of ``shape``)."""
@@ -215,16 +237,17 @@ class _Evaluator:
 
     def states(self, p, y1_mm=None, y2_mm=None):
         y1, y2 = self.positions_mm(p, y1_mm, y2_mm)
-        ax1 = axle_state(self.m, p, y1, self.n_e, self.n_i, self.eta)
-        ax2 = axle_state(self.m, p - self.m.pitch_m, y2, self.n_e, self.n_i, self.eta)
+        ax1 = axle_state(self.m, p, y1, self.n_e, self.n_i, self.eta, self.load_terms)
+        ax2 = axle_state(self.m, p - self.m.pitch_m, y2, self.n_e, self.n_i, self.eta, self.load_terms)
         return ax1, ax2
 
     def linear_terms(self, p, ax1, ax2):
         """(A, B) with P1 + P2 = A and P1 p + P2 (p - a) = B (eqs. 20-22)."""
         a = self.m.pitch_m
         lever = p + a / 2.0 if self.m.lever_p_plus_half_pitch else p - a / 2.0  # A1
-        big_a = -(ax1.t_y_kN + ax2.t_y_kN + self.f)
-        big_b = -(ax1.t_y_kN * p + ax2.t_y_kN * (p - a) + self.f * lever
+        t_y1, t_y2 = ax1.t_y_kN, ax2.t_y_kN
+        big_a = -(t_y1 + t_y2 + self.f)
+        big_b = -(t_y1 * p + t_y2 * (p - a) + self.f * lever
                   + ax1.moment_x_kNm + ax2.moment_x_kNm - self.m_tlc)
         if self.f_c is not None:  # the couplings' lateral force at the body centre (CG11)
             big_a = big_a - self.f_c
@@ -276,6 +299,7 @@ class _Solved:
     ax1: AxleState | None
     ax2: AxleState | None
     ok: Any = None  # full-shape admissibility (a boolean array, set once solved)
+    g: Any = None  # corners: the residual g = a P2 (full shape)
 
     def take(self, x, sel, shape):
         if self.dense:
@@ -294,13 +318,17 @@ def _admissible(contact, force):
 
 
 def _corner(ev, shape, p, y1_mm, c1, c2, st=None):
-    """Both axles in flange contact at polar distance p: P1, P2 from the two linear equations."""
+    """Both axles in flange contact at polar distance p: P1, P2 from the two linear equations
+    (``ev.flange_forces``; the residual g = a P2 is kept as ``g``)."""
     st = ev.states(p, y1_mm) if st is None else st
-    p1, p2 = ev.flange_forces(p, st)
+    big_a, big_b = ev.linear_terms(p, *st)
+    g = big_a * p - big_b  # eqs. (20)-(22): a P2
+    p2 = g / ev.m.pitch_m
+    p1 = big_a - p2
     p1, p2 = np.broadcast_to(p1, shape), np.broadcast_to(p2, shape)
     y1, y2 = ev.positions_mm(p, y1_mm)
     ok = _admissible(c1, p1) & _admissible(c2, p2)
-    return _Solved(np.ones(shape, bool), True, p, y1, y2, p1, p2, *st, ok=ok)
+    return _Solved(np.ones(shape, bool), True, p, y1, y2, p1, p2, *st, ok=ok, g=np.broadcast_to(g, shape))
 
 
 def _edge(ev, shape, sel, lo, hi, fixed_axle, y_fixed_mm, sign):
@@ -398,14 +426,23 @@ def solve(m: Model, f_kN, m_tlc_kNm, n_e_kN, n_i_kN, eta_m, f_c_kN=None) -> Equi
     # --- the paper's positions (axle 1 on the exterior rail), as before -------------------
     # the axle states at p_c and p_s keep the (small) shape of the geometry where they can
     at_c, at_s = ev.states(m.p_rope_m), ev.states(m.p_secant_m)
-    g_c = np.broadcast_to(ev.free_residual(m.p_rope_m, at_c), shape)
-    g_s = np.broadcast_to(ev.free_residual(m.p_secant_m, at_s), shape)
+    a = m.pitch_m
+    hi_mm, lo_mm = m.flange_contact_mm, ev.interior_contact_mm
+    p_c, p_s = m.p_rope_m, m.p_secant_m
+    p_r = a - p_s  # axle 1 on the interior rail, axle 2 on the exterior rail: a/2 - R sigma/a
+    # the secant and rope corners give g(p_s), g(p_c) and the paper's positions' P1, P2
+    sec = _corner(ev, shape, p_s, None, EXTERIOR, INTERIOR, at_s)
+    rope = _corner(ev, shape, p_c, None, EXTERIOR, EXTERIOR, at_c)
+    g_c, g_s = rope.g, sec.g
     position = np.where(g_s > 0.0, SECANT, np.where(g_c < 0.0, ROPE, FREE))
     finite = np.isfinite(g_c) & np.isfinite(g_s)
     position = np.where(finite, position, NONE)
     secant = position == SECANT
     p = np.where(secant, np.broadcast_to(m.p_secant_m, shape), np.broadcast_to(m.p_rope_m, shape))
-    ax1, ax2 = (_select(secant, s_, c_, shape) for s_, c_ in zip(at_s, at_c))
+    # at secant / rope (and NONE: rope) points the numbers are the corner's (eqs. 20-22)
+    ax1, ax2 = (_SelectedAxle(secant, s_, c_) for s_, c_ in zip(at_s, at_c))
+    p1, p2 = np.where(secant, sec.p1, rope.p1), np.where(secant, sec.p2, rope.p2)
+    y_c1, y_c2 = np.full(shape, m.flange_contact_mm), np.where(secant, sec.y2, rope.y2)
     free = position == FREE
     if np.any(free):
         sub = ev.subset(shape, free)
@@ -417,23 +454,19 @@ def solve(m: Model, f_kN, m_tlc_kNm, n_e_kN, n_i_kN, eta_m, f_c_kN=None) -> Equi
             right = sub.free_residual(mid) > 0.0  # root beyond mid
             lo = np.where(right, mid, lo)
             hi = np.where(right, hi, mid)
-        p[free] = 0.5 * (lo + hi)
-        f1, f2 = sub.states(p[free])
-        ax1, ax2 = _scatter(ax1, free, f1), _scatter(ax2, free, f2)
-    big_a, big_b = ev.linear_terms(p, ax1, ax2)
-    a = m.pitch_m
-    p2 = np.where(free, 0.0, (big_a * p - big_b) / a)
-    p1 = big_a - p2
-    y_c1, y_c2 = ev.positions_mm(p)
-    y_c1, y_c2 = np.broadcast_to(y_c1, shape).copy(), np.broadcast_to(y_c2, shape).copy()
+        p_free = 0.5 * (lo + hi)
+        p[free] = p_free
+        f1, f2 = sub.states(p_free)
+        ax1.patch(free, f1)
+        ax2.patch(free, f2)
+        big_a, _ = sub.linear_terms(p_free, f1, f2)
+        p1[free], p2[free] = big_a, 0.0  # free: P2 = 0, P1 = A (eqs. 20-22)
+        y_c2[free] = sub.positions_mm(p_free)[1]
 
     # --- every configuration's admissibility ---------------------------------------------
-    hi_mm, lo_mm = m.flange_contact_mm, ev.interior_contact_mm
-    p_c, p_s = m.p_rope_m, m.p_secant_m
-    p_r = a - p_s  # axle 1 on the interior rail, axle 2 on the exterior rail: a/2 - R sigma/a
     solved: dict[int, _Solved] = {
-        SECANT: _corner(ev, shape, p_s, None, EXTERIOR, INTERIOR, at_s),
-        ROPE: _corner(ev, shape, p_c, None, EXTERIOR, EXTERIOR, at_c),
+        SECANT: sec,
+        ROPE: rope,
         ROPE_INTERIOR: _corner(ev, shape, p_c, lo_mm, INTERIOR, INTERIOR),
         SECANT_REVERSED: _corner(ev, shape, p_r, lo_mm, INTERIOR, EXTERIOR),
     }
@@ -460,9 +493,8 @@ def solve(m: Model, f_kN, m_tlc_kNm, n_e_kN, n_i_kN, eta_m, f_c_kN=None) -> Equi
         solved[config] = s
     for s in solved.values():
         s.ok = s.ok & finite
-    n_boundary = sum(s.ok.astype(int) for s in solved.values())
     # no flange on axle 1 with axle 2 free (or on a rail): only where no boundary state is
-    nested = finite & (n_boundary == 0)
+    nested = finite & ~np.logical_or.reduce([s.ok for s in solved.values()])
     nested_config = np.full(shape, NONE)
     if np.any(nested):
         s, c2, converged = _no_flange_on_axle1(ev, shape, nested)
@@ -477,21 +509,30 @@ def solve(m: Model, f_kN, m_tlc_kNm, n_e_kN, n_i_kN, eta_m, f_c_kN=None) -> Equi
         solved_nested = None
 
     # --- selection -------------------------------------------------------------------------
-    ok = {c: solved[c].ok | (nested_config == c) for c in PRIORITY if c != NO_FLANGE}
-    ok[NO_FLANGE] = nested_config == NO_FLANGE
-    n_ok: np.ndarray = sum((v.astype(int) for v in ok.values()), np.zeros(shape, int))
-    mask: np.ndarray = sum((v.astype(np.int64) << c for c, v in ok.items()), np.zeros(shape, np.int64))
+    if solved_nested is None:  # nested_config is NONE everywhere
+        ok = {c: solved[c].ok for c in PRIORITY if c != NO_FLANGE}
+        ok[NO_FLANGE] = np.zeros(shape, bool)
+    else:
+        ok = {c: solved[c].ok | (nested_config == c) for c in PRIORITY if c != NO_FLANGE}
+        ok[NO_FLANGE] = nested_config == NO_FLANGE
+    bits = np.zeros(shape, np.uint16)  # bit 1 << c for every admissible configuration c
+    n_ok = np.zeros(shape, np.uint8)
+    for c, v in ok.items():
+        bits |= np.left_shift(v, c, dtype=np.uint16)
+        n_ok += v
+    mask = bits.astype(np.int64)
     classical_ok = np.select([position == c for c in (FREE, SECANT, ROPE)], [ok[FREE], ok[SECANT], ok[ROPE]], False)
     configuration = position.copy()
     chosen = ~classical_ok & (n_ok > 0)
-    for c in reversed(PRIORITY):  # the first admissible one in PRIORITY wins
-        configuration = np.where(chosen & ok[c], c, configuration)
-    contact1, contact2 = np.full(shape, NO_CONTACT), np.full(shape, NO_CONTACT)
-    for c, (k1, k2) in CONFIGURATIONS.items():
-        at = configuration == c
-        contact1[at], contact2[at] = k1, k2
+    any_chosen = bool(np.any(chosen))
+    if any_chosen:
+        cfg = configuration[chosen]
+        for c in reversed(PRIORITY):  # the first admissible one in PRIORITY wins
+            cfg = np.where(ok[c][chosen], c, cfg)
+        configuration[chosen] = cfg
+    contact1, contact2 = _CONTACTS[:, configuration]
     arrays = {"p": p, "y1": y_c1, "y2": y_c2, "p1": p1, "p2": p2}
-    for c in PRIORITY:
+    for c in PRIORITY if any_chosen else ():
         at = chosen & (configuration == c)
         sources = [(solved.get(c), at & ~(nested_config == c)), (solved_nested, at & (nested_config == c))]
         for src, sel in sources:
@@ -500,8 +541,7 @@ def solve(m: Model, f_kN, m_tlc_kNm, n_e_kN, n_i_kN, eta_m, f_c_kN=None) -> Equi
             for name, arr in arrays.items():
                 arr[sel] = src.take(getattr(src, name), sel, shape)
             for full, part in ((ax1, src.ax1), (ax2, src.ax2)):
-                for f in fields(AxleState):
-                    getattr(full, f.name)[sel] = src.take(getattr(part, f.name), sel, shape)
+                full.patch(sel, {n: src.take(getattr(part, n), sel, shape) for n in _AXLE_FIELDS})
     out_position = np.where(n_ok == 1, configuration, np.where(n_ok > 1, SEVERAL, NONE))
     y1 = p1 + ax1.t_y_kN
     return Equilibrium(p, out_position, p1, p2, y1, ax1, ax2, configuration, contact1, contact2,
@@ -512,6 +552,35 @@ def _select(mask, a: AxleState, b: AxleState, shape) -> AxleState:
     """Field by field: ``a`` where mask, else ``b`` (new arrays of the full shape: ``mask`` has
     it, np.where broadcasts the fields to it)."""
     return AxleState(*(np.where(mask, getattr(a, name), getattr(b, name)) for name in _AXLE_FIELDS))
+
+
+class _SelectedAxle(AxleState):
+    """The AxleState ``np.where(mask, a, b)`` field by field (full shape: ``mask``'s), with the
+    points of later ``patch`` calls replaced; each field is built when first read (a study reads
+    only the lateral creep forces). Not for ``dataclasses.replace``."""
+
+    def __init__(self, mask, a: AxleState, b: AxleState):  # noqa: D107 - no dataclass __init__
+        object.__setattr__(self, "_source", (mask, a, b))
+        object.__setattr__(self, "_patches", [])
+
+    def __getattr__(self, name):  # a field not built yet
+        if name not in _AXLE_FIELDS:
+            raise AttributeError(name)
+        mask, a, b = self.__dict__["_source"]
+        x = np.where(mask, getattr(a, name), getattr(b, name))
+        for sel, values in self.__dict__["_patches"]:
+            x[sel] = values[name]
+        object.__setattr__(self, name, x)
+        return x
+
+    def patch(self, mask, part) -> None:
+        """The points of ``mask`` take the values of ``part`` (an AxleState or a dict of fields)."""
+        values = {n: (part[n] if isinstance(part, dict) else getattr(part, n)) for n in _AXLE_FIELDS}
+        built = self.__dict__
+        for name in _AXLE_FIELDS:
+            if name in built:
+                built[name][mask] = values[name]
+        self.__dict__["_patches"].append((mask, {n: v for n, v in values.items() if n not in built}))
 
 
 def _scatter(full: AxleState, mask, part: AxleState) -> AxleState:
