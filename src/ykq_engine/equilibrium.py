@@ -629,16 +629,15 @@ def wheel_forces(eq: Equilibrium, q_e_kN, q_i_kN) -> WheelForces:
     interior rail. The quotient is positive when the wheel's lateral force presses its flange
     against its rail (exterior wheel: Y_e < 0; interior wheel: Y_i > 0)."""
     shape = eq.P1_kN.shape
-    q_e, q_i = np.broadcast_to(q_e_kN, shape), np.broadcast_to(q_i_kN, shape)
-    y, yq, touch = [], [], []
+    # the four wheels written straight into their rows (no stacking copies)
+    y_all, yq_all, touch_all = np.empty((4,) + shape), np.empty((4,) + shape), np.empty((4,) + shape, bool)
+    k = 0
     for p, ax, c in ((eq.P1_kN, eq.axle1, eq.contact1), (eq.P2_kN, eq.axle2, eq.contact2)):
-        for side, t_y, q, sign in ((EXTERIOR, ax.t_ey_kN, q_e, -1.0), (INTERIOR, ax.t_iy_kN, q_i, 1.0)):
-            on = c == side
-            y_w = t_y + np.where(on, p, 0.0)
-            y.append(y_w)
-            yq.append(sign * y_w / q)
-            touch.append(on)
-    y_all, yq_all, touch_all = np.stack(y), np.stack(yq), np.stack(touch)
+        for side, t_y, q, sign in ((EXTERIOR, ax.t_ey_kN, q_e_kN, -1.0), (INTERIOR, ax.t_iy_kN, q_i_kN, 1.0)):
+            on = np.equal(c, side, out=touch_all[k])
+            y_w = np.add(t_y, np.where(on, p, 0.0), out=y_all[k])
+            np.divide(sign * y_w, q, out=yq_all[k])
+            k += 1
     candidates = np.where(touch_all, yq_all, -np.inf)
     wheel = np.argmax(candidates, axis=0)
     best = np.take_along_axis(candidates, wheel[None], axis=0)[0]
