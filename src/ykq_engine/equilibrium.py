@@ -638,10 +638,17 @@ def wheel_forces(eq: Equilibrium, q_e_kN, q_i_kN) -> WheelForces:
             y_w = np.add(t_y, np.where(on, p, 0.0), out=y_all[k])
             np.divide(sign * y_w, q, out=yq_all[k])
             k += 1
-    candidates = np.where(touch_all, yq_all, -np.inf)
-    wheel = np.argmax(candidates, axis=0)
-    best = np.take_along_axis(candidates, wheel[None], axis=0)[0]
-    none = ~np.any(touch_all, axis=0)
+    # the flanging wheel: the first largest quotient of the wheels in flange contact (a NaN
+    # first, as np.argmax over the four); an axle touches with one wheel at most, so each axle
+    # gives one candidate (-inf: none) and the trailing one wins where it is larger
+    halves = []
+    for j in (0, 2):
+        v = np.where(touch_all[j], yq_all[j], np.where(touch_all[j + 1], yq_all[j + 1], -np.inf))
+        halves.append((v, j + (touch_all[j + 1] & (v != -np.inf))))
+    (v1, i1), (v2, i2) = halves
+    trailing = (v2 > v1) | (np.isnan(v2) & ~np.isnan(v1))
+    best, wheel = np.where(trailing, v2, v1), np.where(trailing, i2, i1)
+    none = ~(touch_all[0] | touch_all[1] | touch_all[2] | touch_all[3])
     yq_flange = np.where(none, 0.0, best)
     yq_flange = np.where(np.isfinite(eq.P1_kN) & np.isfinite(eq.P2_kN), yq_flange, np.nan)
     sum_y = np.stack([eq.Y1_kN, eq.P2_kN + eq.axle2.t_y_kN])
