@@ -314,10 +314,12 @@ class StudyTab(QWidget):
         problems = settings_problems(case)
         for w in (self.key, self.start, self.stop, self.count):
             bad = [m for k, _v, m in problems if k == w.objectName()]
-            w.setProperty("invalid", bool(bad))
-            w.setToolTip(w.toolTip().split("<br><b>problem:")[0] + (f"<br><b>problem:</b> {bad[0]}" if bad else ""))
-            w.style().unpolish(w)
-            w.style().polish(w)
+            tip = w.toolTip().split("<br><b>problem:")[0] + (f"<br><b>problem:</b> {bad[0]}" if bad else "")
+            if bool(w.property("invalid")) != bool(bad) or w.toolTip() != tip:
+                w.setProperty("invalid", bool(bad))
+                w.setToolTip(tip)
+                w.style().unpolish(w)
+                w.style().polish(w)
         shown_case = self._running_case if self.runner.busy else (self.result.study.case if self.result else None)
         if case != shown_case:
             self._stale = True
@@ -468,10 +470,11 @@ class StudyTab(QWidget):
             if cr.limit_name == "Prud'homme":
                 continue
             colour, _ = curve_style(cr.number)
-            lp.plot([cr.value], [cr.limit], pen=None, symbol="x", symbolSize=13, symbolPen=pg.mkPen(colour, width=2.5))
+            lp.plot([cr.value], [cr.limit], pen=None, symbol="x", symbolSize=14, symbolPen=pg.mkPen("k", width=2.5))
             right = (cr.value - float(np.min(x))) > 0.6 * span
+            # below the limit line (the limit's own label is above it, on the left), on a white ground
             t = pg.TextItem(f"({cr.number}) " + cr.text.split(": ", 1)[1].replace("Y/Q flange ", ""), color=colour,
-                            anchor=(1.0 if right else 0.0, 1.2))
+                            anchor=(1.0 if right else 0.0, -0.15), fill=pg.mkBrush(255, 255, 255, 210))
             t.setPos(cr.value, cr.limit)
             lp.addItem(t)
         lp.setXRange(float(np.min(x)), float(np.max(x)) if span > 0 else float(np.min(x)) + 1.0, padding=0.02)
