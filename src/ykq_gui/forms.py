@@ -219,18 +219,8 @@ TIGHTENING_TEXT = {"none": "screw not tightened (t = 0)", "half": "screw half ti
                    "full": "screw fully tightened (t = 2S\u1d39)", "entered": "screw tightened by t ="}
 MODEL_TEXT = {"one_end": "one end (paper): M_TLC at the curve entry",
               "both_ends": "both ends, uniform curve: couples cancel"}
-#: the coupling-geometry inputs of the tab and their captions
-GEOMETRY_CAPTIONS = {
-    "coupling_geometry.length_over_buffers_m": "Length over buffers L",
-    "coupling_geometry.buffer_spacing_mm": "Buffer spacing 2b",
-    "coupling_geometry.buffer_head_radius_mm": "Buffer head radius \u03c1",
-    "coupling_geometry.buffer_head_width_mm": "Buffer head width",
-    "coupling_geometry.buffer_stroke_mm": "Buffer stroke",
-    "coupling_geometry.half_coupling_length_mm": "Half-coupling length L_D",
-    "coupling_geometry.screw_tightening_range_mm": "Tightening range 2S\u1d39",
-    "coupling_geometry.draw_gear_preload_kN": "Draw-gear preload P0",
-    "coupling_geometry.draw_gear_stiffness_kN_per_mm": "Draw-gear stiffness k",
-}
+#: the coupling-geometry inputs of the tab and their captions (labels.LABELS)
+GEOMETRY_CAPTIONS = {k: L.LABELS[k] for k in L.LABELS if k.startswith("coupling_geometry.")}
 #: decimals of the computed C_T [mm], F [kN], M_TLC [kN m], F_c [kN] below each case (the paper
 #: gives C_T to 1 mm and F to 1 kN; the workbook and the coupling CSV hold the full values)
 RESULT_DECIMALS = 1

@@ -52,14 +52,10 @@ FILE_FILTERS = {
 #: rail inclinations offered (any 1:n may be typed)
 INCLINATIONS = ("1:40", "1:20", "1:30", "none", "inclined")
 _OTHER_FILE = "\x00file"  # the combo entry that opens the file dialog
-#: what the user reads beside the set-up fields
-PAIR_LABELS = {
-    "contact.profile.rail_inclination": "Rail inclination",
-    "contact.profile.gauge_mm": "Track gauge",
-    "contact.profile.flange_back_mm": "Flange-back distance",
-    "contact.profile.measuring_plane_mm": "Measuring plane",
-    "contact.profile.gauge_height_mm": "Gauge measured below top",
-}
+#: what the user reads beside the set-up fields (labels.LABELS)
+PAIR_LABELS = {k: L.LABELS[k] for k in ("contact.profile.rail_inclination", "contact.profile.gauge_mm",
+                                        "contact.profile.flange_back_mm", "contact.profile.measuring_plane_mm",
+                                        "contact.profile.gauge_height_mm")}
 
 
 def _plot(parent, name: str, xlabel: str, ylabel: str, height_lines: int) -> pg.PlotWidget:
@@ -273,7 +269,7 @@ class WheelRailPanel(_Panel):
         self.inclination.lineEdit().editingFinished.connect(self._inclination_done)
         self._add_row(f, "contact.profile.rail_inclination", self._with_derived(self.inclination, ()))
         self.setup_spins = [self.number(f, key) for key in PAIR_LABELS if key != "contact.profile.rail_inclination"]
-        for key, text in PAIR_LABELS.items():  # the keys' labels (labels.LABELS has none for them yet)
+        for key, text in PAIR_LABELS.items():  # the rows' labels
             w = self.inclination if key == "contact.profile.rail_inclination" else self.forms.spins[key]
             f.labelForField(w.parentWidget()).setText(text)  # the field is the row's holder
         self.setup_box = f.parentWidget()
