@@ -21,7 +21,7 @@ from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
 import ykq_engine
-from ykq_engine import Case, CouplingCase, wind
+from ykq_engine import Case, wind
 from ykq_engine.case import parse_coupling_key
 from ykq_engine.coupling import PRESETS
 
@@ -101,14 +101,16 @@ class CaseDocument(QObject):
                          f"coupling ({index + 1}) from preset {PRESETS[preset_key].label}")
 
     def add_coupling(self, preset_key: str) -> bool:
-        """Add a case made from the preset. Its label is the preset's, unless another case has
-        that label already: then "case n" (n its number), so that no two cases read the same."""
+        """Add a case made from the preset, its F from the source the case's other B36 cases use
+        (``Case.coupling_from_preset``: entered in the paper case, the geometry in a new case). Its
+        label is the preset's, unless another case has that label already: then "case n" (n its
+        number), so that no two cases read the same."""
         used = {c.label for c in self.case.couplings}
         label_ = PRESETS[preset_key].label
         n = len(self.case.couplings) + 1
         while label_ in used:
             label_, n = f"case {n}", n + 1
-        c = CouplingCase.from_preset(preset_key, label_)
+        c = self.case.coupling_from_preset(preset_key, label_)  # F from the source the other B36 cases use
         return self.push(replace(self.case, couplings=self.case.couplings + (c,)), f"add coupling case {c.label}")
 
     def remove_coupling(self, index: int) -> bool:

@@ -474,3 +474,17 @@ def test_an_edit_updates_the_table_in_place(window, qtbot):
     expected = ykq_engine.sweep(window.doc.case).cases[0].Y1_kN[21]
     assert model.data(model.index(21, 3)) == f"{expected:.3f}"
     assert model.data(model.index(21, 3)) != f"{engine(ykq_engine.paper_case()).cases[0].Y1_kN[21]:.3f}"
+
+
+def test_an_added_b36_case_takes_its_force_source_from_the_other_b36_cases(window):
+    # the paper case: entered forces, so the added case (4)'s copy computes as case (4)
+    window.doc.add_coupling("b36_full")
+    added = window.doc.case.couplings[-1]
+    assert added.force_from == "entered" and added.force_kN == window.doc.case.couplings[3].force_kN
+    # a new case: its B36 cases take F from the geometry, and so does the one added
+    window.doc.reset(ykq_engine.Case())
+    window.doc.add_coupling("b36_half")
+    added = window.doc.case.couplings[-1]
+    assert added.force_from == "geometry"
+    r = ykq_engine.sweep(window.doc.case)
+    np.testing.assert_array_equal(r.cases[-1].Y1_kN, r.cases[2].Y1_kN)  # the same as the case's own (3)
