@@ -360,6 +360,7 @@ class StudyTab(QWidget):
         problems = settings_problems(self.case)
         if problems:
             self._refused(problems)
+            self.finished.emit()
             return
         self._stale = False
         self._running_case = self.case
@@ -409,7 +410,6 @@ class StudyTab(QWidget):
         self.status.setText("Study refused: " + "; ".join(format_problem(*p) for p in problems)
                             + ("; the previous result is kept." if self.result is not None else "."))
         self.status.setStyleSheet("color: #b71c1c;")
-        self.finished.emit()
 
     # --- drawing ------------------------------------------------------------------------
     def _summary(self) -> str:

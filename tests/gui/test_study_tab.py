@@ -151,14 +151,20 @@ def test_cancel_keeps_the_window_responsive_and_the_previous_result(window, qtbo
 def test_a_bad_study_is_refused_with_the_engine_message_and_the_sweep_goes_on(window, qtbot):
     tab = _study(window, qtbot)
     previous = tab.result
+    ends = []
+    tab.finished.connect(lambda: ends.append(1))
     with qtbot.waitSignal(tab.finished, timeout=30000):
         _type(qtbot, widget(window, "study.start"), "50")  # kept as typed; the engine judges it
+    qtbot.wait(20)
+    assert ends == [1]  # refused by the engine's study check: one end
     assert window.doc.case.study.start == 50.0
     assert tab.result is previous
     assert tab.status.text() == ("Study refused: track.radius_m = 50: start: must be between 100 and 350 m; "
                                  "the previous result is kept.")
     with qtbot.waitSignal(tab.finished, timeout=30000):
         _type(qtbot, widget(window, "study.start"), "abc")
+    qtbot.wait(20)
+    assert ends == [1, 1]  # refused before it starts: one end
     assert "Study refused: study.start = 'abc': must be a number" in tab.status.text()
     assert widget(window, "study.start").property("invalid") is True
     # the case's sweep is not touched by its study settings
