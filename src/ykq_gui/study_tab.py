@@ -64,8 +64,20 @@ PROGRESS_DELAY_MS = 500
 GUI_CHUNK_POINTS = 25_000
 #: steps run per turn of the event loop until this much time has passed
 SLICE_S = 0.03
+#: what the line plot can show: (StudyCase attribute, the title, the left axis, the limits drawn as
+#: (name as in Crossing.limit_name, StudyResult attribute, decimals of its label, unit))
+QUANTITIES = {
+    "YQ_flange": ("worst Y/Q flange", "Worst flanging-wheel Y/Q over the speeds V \u2264 V_max",
+                  "worst Y/Q flange [\u2013]  (> 0: flange pressed on its rail)",
+                  (("Nadal", "nadal", 2, ""), ("Y/Q limit", "yq_limit", 2, ""))),
+    "SumY_abs_kN": ("max |\u03a3Y|", "Largest |\u03a3Y| of either axle over the speeds V \u2264 V_max",
+                    "max |\u03a3Y| [kN]  (lateral force of the track on an axle)",
+                    (("Prud'homme", "prudhomme_kN", 2, " kN"),)),
+    "Y1_kN": ("Y\u2081 of max |Y\u2081|", "Y\u2081 of the largest |Y\u2081| over the speeds V \u2264 V_max",
+              "Y\u2081 [kN]  (< 0: axle 1 guided by the exterior rail)", ()),
+}
 MAP_NOTE = "Blank: V > V_max(R), or no single admissible contact state. Red line: the Y/Q limit."
-LIMIT_COLOURS = {"Nadal": "#000000", "Y/Q limit": "#d50000"}
+LIMIT_COLOURS = {"Nadal": "#000000", "Y/Q limit": "#d50000", "Prud'homme": "#6a1b9a"}
 
 
 def study_job(study):
@@ -229,6 +241,11 @@ class StudyTab(QWidget):
         self.cancel_button.clicked.connect(self.runner.cancel)
         self.progress.hide()
         self.cancel_button.hide()
+        self.quantity = QComboBox(objectName="study.quantity")
+        for key, (name, *_rest) in QUANTITIES.items():
+            self.quantity.addItem(name, key)
+        self.quantity.setToolTip("The worst value the line plot shows against the swept input, with its limits")
+        self.quantity.currentIndexChanged.connect(lambda _i: self.result is not None and self._draw_lines())
         self.map_case = QComboBox(objectName="study.map_case")
         self.map_case.setToolTip("The coupling case the heat map shows")
         self.map_case.currentIndexChanged.connect(self._draw_map)
@@ -249,8 +266,6 @@ class StudyTab(QWidget):
         self.line_plot = pg.PlotWidget(objectName="study.line_plot")
         lp = self.line_plot.getPlotItem()
         lp.showGrid(x=True, y=True, alpha=0.25)
-        lp.setLabel("left", "worst Y/Q flange [\u2013]  (> 0: flange pressed on its rail)")
-        lp.setTitle("Worst flanging-wheel Y/Q over the speeds V \u2264 V_max", size="9pt")
         self.legend = lp.addLegend(offset=(-10, 10))
         self.map_plot = pg.PlotWidget(objectName="study.map_plot")
         mp = self.map_plot.getPlotItem()
@@ -275,8 +290,16 @@ class StudyTab(QWidget):
         rl.addLayout(map_bar)
         rl.addWidget(self.map_plot, 1)
         rl.addWidget(self.readout)
+        line_bar = QHBoxLayout()
+        line_bar.addWidget(QLabel("Line plot of"))
+        line_bar.addWidget(self.quantity, 1)
+        left = QWidget()
+        ll = QVBoxLayout(left)
+        ll.setContentsMargins(0, 0, 0, 0)
+        ll.addLayout(line_bar)
+        ll.addWidget(self.line_plot, 1)
         split = QSplitter(Qt.Horizontal)
-        split.addWidget(self.line_plot)
+        split.addWidget(left)
         split.addWidget(right)
         split.setSizes([600, 600])
         split.setChildrenCollapsible(False)
@@ -437,18 +460,31 @@ class StudyTab(QWidget):
             self.map_case.blockSignals(False)
 
     def _draw(self) -> None:
+        self._draw_lines()
+        self._fill_map_cases()
+        self._draw_map()
+
+    def _draw_lines(self) -> None:
+        """The quantity chosen (``QUANTITIES``) per coupling case against the swept input, its
+        limits dashed and labelled on the left, and where each is crossed."""
         r = self.result
         a = r.study.axes[0]
         x = r.values[0]
+        name = self.quantity.currentData()
+        _short, title, left, limits = QUANTITIES[name]
         lp = self.line_plot.getPlotItem()
         lp.clear()
         self.legend.clear()
+        lp.setTitle(title, size="9pt")
+        lp.setLabel("left", left)
         unit = a.unit if a.unit not in ("", "-") else ""
         lp.setLabel("bottom", f"{key_text(a.key)}" + (f" [{unit}]" if unit else ""))
-        top = 0.0
-        for c in r.cases:
+        values = [getattr(c, name) for c in r.cases]
+        finite = [y[np.isfinite(y)] for y in values]
+        top = max([0.0] + [float(f.max()) for f in finite if f.size])
+        low = min([0.0] + [float(f.min()) for f in finite if f.size])
+        for c, y in zip(r.cases, values):
             colour, style = curve_style(c.number)
-            y = c.YQ_flange
             lp.plot(x, y, pen=pg.mkPen(colour, width=2, style=style), name=f"({c.number}) {c.label}",
                     connect="finite", symbol="o" if x.size <= 60 else None, symbolSize=4, symbolPen=colour,
                     symbolBrush=colour)
@@ -456,37 +492,37 @@ class StudyTab(QWidget):
             if np.any(bad):
                 lp.plot(x[bad], y[bad], pen=None, symbol="o", symbolSize=9, symbolBrush=None,
                         symbolPen=pg.mkPen(colour, width=1.5))
-            if np.any(np.isfinite(y)):
-                top = max(top, float(np.nanmax(y)))
-        for name, values in (("Nadal", r.nadal), ("Y/Q limit", r.yq_limit)):
-            colour = LIMIT_COLOURS[name]
-            lp.plot(x, values, pen=pg.mkPen(colour, width=1.5, style=Qt.DashLine))
-            text = pg.TextItem(f"{name} {values[0]:.2f}", color=colour, anchor=(0, 1))
-            text.setPos(float(np.min(x)), float(values[0]))
+        for limit_name, attr, decimals, limit_unit in limits:
+            colour = LIMIT_COLOURS[limit_name]
+            lv = getattr(r, attr)
+            lp.plot(x, lv, pen=pg.mkPen(colour, width=1.5, style=Qt.DashLine))
+            text = pg.TextItem(f"{limit_name} {lv[0]:.{decimals}f}{limit_unit}", color=colour, anchor=(0, 1))
+            text.setPos(float(np.min(x)), float(lv[0]))
             lp.addItem(text)
-            top = max(top, float(np.max(values)))
+            top = max(top, float(np.max(lv)))
         span = float(np.ptp(x)) or 1.0
+        below_line: dict[str, int] = {}  # labels already under each limit line
         for cr in r.crossings:
-            if cr.limit_name == "Prud'homme":
+            if cr.limit_name not in {n for n, *_ in limits}:
                 continue
             colour, _ = curve_style(cr.number)
             lp.plot([cr.value], [cr.limit], pen=None, symbol="x", symbolSize=14, symbolPen=pg.mkPen("k", width=2.5))
             right = (cr.value - float(np.min(x))) > 0.6 * span
-            # below the limit line (the limit's own label is above it, on the left), on a white ground
-            t = pg.TextItem(f"({cr.number}) " + cr.text.split(": ", 1)[1].replace("Y/Q flange ", ""), color=colour,
-                            anchor=(1.0 if right else 0.0, -0.15), fill=pg.mkBrush(255, 255, 255, 210))
+            # under the limit line (its name is above it, on the left), one row per crossing, on a
+            # white ground: "(4) exceeds 0.8 above R = 313 m" (the whole text is listed below the plot)
+            row = below_line.get(cr.limit_name, 0)
+            below_line[cr.limit_name] = row + 1
+            words = cr.text.split(": ", 1)[1].replace(f" ({cr.limit_name})", "")
+            words = words.replace("Y/Q flange ", "").replace("|sum Y| ", "")
+            t = pg.TextItem(f"({cr.number}) {words}", color=colour, anchor=(1.0 if right else 0.0, -0.15 - 1.1 * row),
+                            fill=pg.mkBrush(255, 255, 255, 210))
             t.setPos(cr.value, cr.limit)
             lp.addItem(t)
         lp.setXRange(float(np.min(x)), float(np.max(x)) if span > 0 else float(np.min(x)) + 1.0, padding=0.02)
-        low = min(0.0, self._lowest())
+        low *= 1.1
+        height = (top - low) or 1.0
         # head room above the highest line for the legend (one row per case)
-        lp.setYRange(low, top + (top - low) * (0.08 + 0.055 * len(r.cases)) + 0.02, padding=0)
-        self._fill_map_cases()
-        self._draw_map()
-
-    def _lowest(self) -> float:
-        lows = [float(np.nanmin(c.YQ_flange)) for c in self.result.cases if np.any(np.isfinite(c.YQ_flange))]
-        return min(lows) * 1.1 if lows else 0.0
+        lp.setYRange(low, top + height * (0.08 + 0.055 * len(r.cases)) + 0.02 * height, padding=0)
 
     def _draw_map(self, *_) -> None:
         mp = self.map_plot.getPlotItem()

@@ -49,12 +49,25 @@ def test_a_radius_study_shows_the_engine_numbers_the_crossings_and_the_heat_map(
     assert text in [c.text for c in direct.crossings]
     assert text in tab.status.text()
     labels = [i.toPlainText() for i in tab.line_plot.getPlotItem().items if hasattr(i, "toPlainText")]
-    assert "(4) exceeds 0.8 (Y/Q limit) above R = 313 m" in labels
+    assert "(4) exceeds 0.8 above R = 313 m" in labels
     lines = [i for i in tab.line_plot.getPlotItem().listDataItems() if i.name()]
     assert [i.name() for i in lines] == [f"({c.number}) {c.label}" for c in direct.cases]
     x, y = lines[3].getData()
     np.testing.assert_array_equal(x, direct.values[0])
     np.testing.assert_allclose(y, direct.cases[3].YQ_flange, rtol=0, atol=1e-12)
+    # the other quantities: |sum Y| with Prud'homme's limit and its crossings, Y1 without a limit
+    tab.quantity.setCurrentIndex(tab.quantity.findData("SumY_abs_kN"))
+    lines = [i for i in tab.line_plot.getPlotItem().listDataItems() if i.name()]
+    np.testing.assert_allclose(lines[2].getData()[1], direct.cases[2].SumY_abs_kN, rtol=0, atol=1e-12)
+    labels = [i.toPlainText() for i in tab.line_plot.getPlotItem().items if hasattr(i, "toPlainText")]
+    assert "Prud'homme 32.87 kN" in labels  # 0.85 (10 + 2 x 43/3) kN
+    assert "(4) exceeds 32.87 kN above R = 148 m" in labels
+    assert not any("Y/Q limit" in t for t in labels)
+    tab.quantity.setCurrentIndex(tab.quantity.findData("Y1_kN"))
+    lines = [i for i in tab.line_plot.getPlotItem().listDataItems() if i.name()]
+    np.testing.assert_allclose(lines[0].getData()[1], direct.cases[0].Y1_kN, rtol=0, atol=1e-12)
+    assert tab.line_plot.getPlotItem().getAxis("left").labelText.startswith("Y\u2081 [kN]")
+    tab.quantity.setCurrentIndex(0)
     # heat map: R 100-350 m (the study's radii) x 0..V_max, case (4), the limit as contour
     assert tab.map.YQ_flange.shape == (4, MAP_RADII, MAP_SPEEDS)
     assert (tab.map.radius_m[0], tab.map.radius_m[-1]) == (100.0, 350.0)
