@@ -67,7 +67,7 @@ def test_study_crossings_are_printed(capsys, tmp_path):
     ykq_engine.save_case(case, path)
     code, out, err = run(capsys, "study", path, "--vary", "track.radius_m=100:350:26")
     assert code == 0, err
-    assert "crossings (linear between study points):" in out
+    assert "limits (crossings linear between study points):" in out
     assert "(4) maximum initial screw tightening: Y/Q flange exceeds 0.8 (Y/Q limit) above R = 313 m" in out
 
 

@@ -1,6 +1,8 @@
 """Studies (ykq_engine.study, docs/study.md): the worst values over the speeds against swept
 inputs, checked against plain sweeps."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -12,8 +14,11 @@ from ykq_engine.study import (
     Study,
     StudyCancelled,
     _speed_rows,
+    case_admissible,
     default_range,
     heat_map_axes,
+    inert_reason,
+    limit_lines,
     numeric_keys,
     parse_axis,
     radius_speed_map,
@@ -331,6 +336,7 @@ def test_removing_a_coupling_case_renumbers_or_resets_the_study_key():
     assert case.remove_coupling(1).study.key == "coupling[3].force_kN"
     assert case.remove_coupling(1).study.stop == 400.0
     assert case.remove_coupling(3).study == ykq_engine.StudySettings()
+    assert case.set("study.count", 7).remove_coupling(3).study == ykq_engine.StudySettings(count=7)
     assert case.remove_coupling(3).couplings == case.couplings[:3]
 
 
@@ -341,3 +347,122 @@ def test_default_range_is_the_value_plus_minus_half_inside_the_key_range():
     assert default_range(case, "coupling[1].force_kN") == (0.0, 2000.0)  # F = 0: the key's range
     lo, hi = default_range(case, "contact.friction_c1")
     assert (lo, hi) == pytest.approx((-0.036375, -0.012125))
+
+
+def test_a_coupling_study_runs_in_slices_of_its_values():
+    # one radius (150 m: 22 speeds) x 4 cases: 88 points a coupling value; 600 points a chunk are
+    # 6 values, so 1000 values are 167 chunks, with the numbers of one whole solve
+    case = ykq_engine.paper_case()
+    study = Study(case, (Axis("coupling[4].force_kN", 0.0, 400.0, 1000),))
+    steps = []
+    sliced = run_study(study, lambda d, t: steps.append(t) or True, chunk_points=600)
+    assert steps[0] == len(steps) == 167
+    whole = run_study(study)
+    for a, b in zip(sliced.cases, whole.cases):
+        np.testing.assert_array_equal(a.YQ_flange, b.YQ_flange)
+        np.testing.assert_array_equal(a.SumY_abs_kN, b.SumY_abs_kN)
+    # with the radius as well: the coupling values in slices for every radius, same numbers
+    two = Study(case, (Axis("coupling[4].force_kN", 0.0, 400.0, 30), Axis("track.radius_m", 150.0, 250.0, 3)))
+    steps = []
+    a = run_study(two, lambda d, t: steps.append(t) or True, chunk_points=1000)
+    assert steps[0] > 3
+    np.testing.assert_array_equal(a.cases[3].YQ_flange, run_study(two).cases[3].YQ_flange)
+    assert a.cases[3].YQ_flange.shape == (30, 3)
+
+
+def test_limit_lines_say_when_the_whole_range_exceeds_a_limit():
+    case = ykq_engine.paper_case().set("wagon.pitch_m", 4.0)
+    result = run_study(Study(case, (Axis("track.radius_m", 320.0, 350.0, 4),)))
+    yq = result.cases[3].YQ_flange
+    assert np.all(yq > 0.8) and not [c for c in result.crossings if c.limit_name == "Y/Q limit"]
+    lines = limit_lines(result)
+    assert (f"(4) maximum initial screw tightening: Y/Q flange exceeds 0.8 (Y/Q limit) over the whole range "
+            f"R = 320 \u2026 350 m (by up to {float(np.max(yq)) - 0.8:.3g})") in lines
+    assert not any(line.startswith("no limit") for line in lines)
+    one = run_study(Study(case, (Axis("track.radius_m", 340.0, 340.0, 1),)))
+    assert any(line.endswith(" (Y/Q limit) at R = 340 m (by up to "
+                             f"{float(one.cases[3].YQ_flange[0]) - 0.8:.3g})") for line in limit_lines(one))
+    paper = run_study(Study(ykq_engine.paper_case(), (Axis("track.radius_m", 100.0, 350.0, 6),)))
+    assert limit_lines(paper) == ["no limit is exceeded over R = 100 \u2026 350 m"]
+    # a crossing: its text, and no whole-range line for that case and limit
+    crossing = run_study(Study(case, (Axis("track.radius_m", 100.0, 350.0, 26),)))
+    lines = limit_lines(crossing)
+    assert "(4) maximum initial screw tightening: Y/Q flange exceeds 0.8 (Y/Q limit) above R = 313 m" in lines
+    assert not any("(Y/Q limit) over the whole range" in line and line.startswith("(4)") for line in lines)
+    cr = next(c for c in crossing.crossings if c.number == 4 and c.limit_name == "Y/Q limit")
+    assert cr.phrase == "exceeds 0.8 above R = 313 m"
+
+
+def test_a_study_without_an_enabled_coupling_case_is_refused():
+    case = ykq_engine.paper_case()
+    for i in range(4):
+        case = case.set(f"coupling[{i + 1}].enabled", False)
+    with pytest.raises(CaseError) as exc:
+        run_study(Study(case, (Axis("track.radius_m", 100.0, 350.0, 6),)))
+    assert str(exc.value).endswith("no coupling case is enabled: a study needs one")
+
+
+_EXAMPLES = Path(__file__).parents[1] / "examples"
+
+
+@pytest.mark.parametrize("make", [ykq_engine.paper_case, ykq_engine.Case,
+                                  lambda: ykq_engine.load_case(_EXAMPLES / "car7216_uic60_r150.toml")],
+                         ids=["paper", "new", "pair"])
+def test_every_input_called_inert_changes_nothing(make):
+    case = make()
+    inert = [k for k in numeric_keys(case) if inert_reason(case, k)]
+    assert len(inert) >= 9
+    checked = 0
+    for key in inert:
+        lo, hi = default_range(case, key)
+        try:
+            a, b = ykq_engine.sweep(case.set(key, lo)), ykq_engine.sweep(case.set(key, hi))
+        except CaseError:
+            continue  # an end the case refuses (a buffer stroke shorter than its characteristic)
+        checked += 1
+        for x, y in zip(a.cases, b.cases):
+            for name in ("Y1_kN", "YQ_flange", "SumY1_abs_kN", "SumY2_abs_kN"):
+                np.testing.assert_array_equal(getattr(x, name), getattr(y, name), err_msg=f"{key}: {name}")
+    assert checked >= len(inert) - 1
+    # and inputs that do act are not called inert
+    for key in ("track.radius_m", "wagon.pitch_m", "coupling[4].force_kN", "contact.friction_c0"):
+        assert inert_reason(case, key) is None
+
+
+def test_inert_reasons_name_the_rule():
+    case = ykq_engine.paper_case()
+    assert inert_reason(case, "coupling[1].force_kN") == \
+        "coupling case (1) has BG = 0: M_TLC = BG F_TLC = 0 whatever F_TLC (eq. 19)"
+    assert "only F_TLC and BG enter" in inert_reason(case, "coupling[4].compression_mm")
+    assert inert_reason(case, "coupling_geometry.buffer_spacing_mm").startswith("no enabled coupling case")
+    assert inert_reason(case.set("coupling[2].enabled", False), "coupling[2].bg_m") == \
+        "coupling case (2) is not enabled"
+    assert inert_reason(ykq_engine.Case(), "coupling_geometry.buffer_spacing_mm") is None  # forces from geometry
+
+
+def test_the_heat_map_blanks_a_case_only_where_it_is_not_assessable_itself():
+    case = ykq_engine.paper_case()
+    radii, speeds = np.linspace(100, 350, 30), np.linspace(0, 80, 25)
+    g = radius_speed_map(case, radii, speeds)
+    own = case_admissible(g, 3)
+    within = speeds[None, :] <= g.vmax_kmh[:, None] + 1e-9
+    np.testing.assert_array_equal(own, g.state_admissible[3] & within)
+    # the all-cases mask blanks points where only another case has no single admissible state
+    assert np.sum(own & ~g.admissible) > 0 and not np.any(g.admissible & ~own)
+
+
+def test_a_study_section_with_a_key_and_no_ends_takes_the_key_default_range():
+    text = ykq_engine.dumps_case(ykq_engine.paper_case())
+    text = text.replace('[study]\nkey = "track.radius_m"\nstart = 100.0\nstop = 350.0\ncount = 51\n',
+                        '[study]\nkey = "wagon.pitch_m"\n')
+    assert ykq_engine.loads_case(text).study == ykq_engine.StudySettings("wagon.pitch_m", 4.5, 13.5, 51)
+    one_end = text.replace('key = "wagon.pitch_m"\n', 'key = "wagon.pitch_m"\nstop = 10.0\n')
+    assert ykq_engine.loads_case(one_end).study == ykq_engine.StudySettings("wagon.pitch_m", 4.5, 10.0, 51)
+
+
+def test_a_file_with_a_bad_field_and_a_bad_study_key_names_both():
+    text = ykq_engine.dumps_case(ykq_engine.paper_case()).replace("pitch_m = 9.0", 'pitch_m = "x"')
+    text = text.replace('key = "track.radius_m"', 'key = "track.radius"')
+    with pytest.raises(CaseError) as exc:
+        ykq_engine.loads_case(text)
+    assert [p[0] for p in exc.value.problems] == ["wagon.pitch_m", "study.key"]

@@ -478,13 +478,13 @@ class Case:
     def remove_coupling(self, index: int) -> "Case":
         """A copy without coupling case ``index`` (0-based). A study over a field of a later
         coupling case follows its case's new number; one over the removed case's field sweeps
-        the radius instead (``StudySettings()``)."""
+        the radius instead (Table 1's radii, the same number of values)."""
         cs = list(self.couplings)
         cs.pop(index)
         study = self.study
         ck = parse_coupling_key(study.key)
         if ck is not None and ck[0] == index:
-            study = StudySettings()
+            study = StudySettings(count=study.count)
         elif ck is not None and ck[0] > index:
             study = replace(study, key=f"coupling[{ck[0]}].{ck[1]}")
         return replace(self, couplings=tuple(cs), study=study)

@@ -81,7 +81,7 @@ from .coupling import PRESETS
 from .coupling_geometry import BufferCharacteristic, default_buffer_characteristic
 from .profile import BUILTIN_NAME, Profile, s78
 from .profile_pair import RAIL_KEY, WHEEL_KEY, WheelRailPair, is_pair, load_ref, spec_for
-from .study import settings_problems
+from .study import default_range, settings_problems
 
 _SECTIONS = {"wagon": Wagon, "track": Track, "contact": Contact, "speed": SpeedGrid, "method": Method,
              "limits": Limits, "coupling_geometry": CouplingGeometryInputs}
@@ -393,12 +393,25 @@ def case_from_dict(data: dict, base_dir=None) -> Case:
     case = Case(name=name, couplings=tuple(couplings), study=study_given, **parts)
     if problems:  # also report the range problems of the fields that did parse
         seen = {p[0] for p in problems}
-        problems += [p for p in validate(case) if p[0] not in seen]
+        problems += [p for p in validate(case) + settings_problems(case) if p[0] not in seen]
         raise CaseError(problems)
+    case = _study_ends(case, data.get("study"))
     problems = validate(case) + settings_problems(case)
     if problems:
         raise CaseError(problems)
     return case
+
+
+def _study_ends(case: Case, given) -> Case:
+    """A [study] that names its key but not both ends takes the key's default range for the ends
+    it leaves out (``study.default_range``), not the radius's."""
+    if not isinstance(given, dict) or "key" not in given or ("start" in given and "stop" in given) \
+            or settings_problems(case):
+        return case
+    lo, hi = default_range(case, case.study.key)
+    st = case.study
+    return replace(case, study=replace(st, start=st.start if "start" in given else lo,
+                                       stop=st.stop if "stop" in given else hi))
 
 
 def _study(data, problems) -> StudySettings:

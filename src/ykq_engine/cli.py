@@ -417,12 +417,11 @@ def study_table_text(result) -> str:
                 x = verdict[index] if q.key == "verdict" else getattr(c, q.key)[index]
                 line += f"{_study_cell(q, x):>{w}}"
             out.write(line + "\n")
-    if result.crossings:
-        out.write("\ncrossings (linear between study points):\n")
-        for x in result.crossings:
-            out.write(f"  {x.text}\n")
-    elif len(study.axes) == 1:
-        out.write("\nno limit is crossed over the study's range\n")
+    if len(study.axes) == 1:
+        from .study import limit_lines
+        out.write("\nlimits (crossings linear between study points):\n")
+        for line in limit_lines(result):
+            out.write(f"  {line}\n")
     return out.getvalue()
 
 

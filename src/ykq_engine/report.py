@@ -955,13 +955,11 @@ def _study_sheet(ws, study_result):
             ch.series.append(s)
         ws.add_chart(ch, f"{get_column_letter(5 + len(study_result.cases))}{STUDY_HEADER_ROW}")
         row = max(last, STUDY_HEADER_ROW + 26) + 2
-        _text(ws, row, 1, "crossings (linear between study points)", font=_BOLD)
+        _text(ws, row, 1, "limits (crossings linear between study points)", font=_BOLD)
         row += 1
-        for x in study_result.crossings or []:
-            _text(ws, row, 1, x.text)
-            row += 1
-        if not study_result.crossings:
-            _text(ws, row, 1, "no limit is crossed over the study's range")
+        from .study import limit_lines
+        for line in limit_lines(study_result):
+            _text(ws, row, 1, line)
             row += 1
         row += 1
     else:

@@ -55,6 +55,7 @@ from .case import (
     spec_key,
 )
 from .derived import VMAX_MATCH_KMH, Derived, curve
+from .profile_pair import is_pair
 from .sweeping import GridResult, _solve_grid, sweep_grid
 
 RADIUS_KEY = "track.radius_m"
@@ -189,6 +190,8 @@ def study_problems(study: Study) -> list[tuple[str, object, str]]:
     out: list[tuple[str, object, str]] = []
     if not 1 <= len(study.axes) <= 2:
         return [("study", len(study.axes), "needs one or two swept inputs")]
+    if not any(c.enabled for c in case.couplings):
+        return [("coupling", _missing(), "no coupling case is enabled: a study needs one")]
     keys = [a.key for a in study.axes]
     if len(set(keys)) != len(keys):
         out.append((keys[0], _missing(), "is swept twice"))
@@ -259,6 +262,36 @@ def settings_problems(case: Case) -> list[tuple[str, object, str]]:
     return out
 
 
+def inert_reason(case: Case, key: str) -> str | None:
+    """Why sweeping ``key`` cannot change any result of ``case`` (None: it may): an input the
+    case's model does not use. The Study tab marks such inputs; tests/test_study.py checks each
+    rule by sweeping the input."""
+    from .case import PROFILE_SETUP_KEYS, uses_coupling_geometry
+    pair = is_pair(case.contact.profile)
+    if key.startswith("coupling_geometry.") and not uses_coupling_geometry(case):
+        return "no enabled coupling case takes its forces from the coupling geometry"
+    if key in PROFILE_SETUP_KEYS and not pair:
+        return "the case has no wheel/rail profile pair (the rolling-radius table is used)"
+    if key == "track.base_clearance_mm" and pair:
+        return "with a wheel/rail profile pair the clearance comes from the profiles"
+    ck = parse_coupling_key(key)
+    if ck is None or not 0 <= ck[0] < len(case.couplings):
+        return None
+    c, n = case.couplings[ck[0]], ck[0] + 1
+    if not c.enabled:
+        return f"coupling case ({n}) is not enabled"
+    if c.force_from != "entered" or case.method.coupling_model != "one_end":
+        return None
+    # entered forces, one end (eq. 19): M_TLC = BG F_TLC, nothing else of the coupling case enters
+    if ck[1] in ("compression_mm", "tightening_mm", "train_force_kN"):
+        return f"coupling case ({n}) has entered forces: only F_TLC and BG enter (M_TLC = BG F_TLC, eq. 19)"
+    if ck[1] == "force_kN" and c.bg_m == 0:
+        return f"coupling case ({n}) has BG = 0: M_TLC = BG F_TLC = 0 whatever F_TLC (eq. 19)"
+    if ck[1] == "bg_m" and c.force_kN == 0:
+        return f"coupling case ({n}) has F_TLC = 0: M_TLC = BG F_TLC = 0 whatever BG (eq. 19)"
+    return None
+
+
 def settings_study(case: Case) -> Study:
     """The study ``case.study`` describes, on ``case`` itself."""
     st = case.study
@@ -326,7 +359,8 @@ class Crossing:
     limit: float
     value: float  # the swept input at the crossing
     exceeds_below: bool  # the limit is exceeded for inputs below ``value`` (else above)
-    text: str
+    text: str  # "(4) ...: Y/Q flange exceeds 0.8 (Y/Q limit) above R = 313 m"
+    phrase: str = ""  # the words after the limit's name: "exceeds 0.8 above R = 313 m"
 
 
 @dataclass(frozen=True)
@@ -508,11 +542,18 @@ def study_steps(study: Study, chunk_points: int | None = None):
     loop_points = list(np.ndindex(*(axes[j].count for j in loop))) if loop else [()]
     radii = values[radius_axis] if radius_axis is not None else None
     n_r = radii.size if radii is not None else 1
-    # radius chunks: about CHUNK_POINTS (radius, speed, coupling value) points each
+    # chunks of about CHUNK_POINTS (coupling case, radius, speed) points, a coupling value being
+    # one more coupling case: several radii a chunk, or, when one radius with all the coupling
+    # values is more than a chunk, one radius and a slice of the coupling values
     n_cv = axes[coupling_axis].count if coupling_axis is not None else 1
-    per_radius = max(1, int(math.ceil(_n_speeds_estimate(case, radii) * n_cv * len(enabled))))
-    step = max(1, int(CHUNK_POINTS if chunk_points is None else chunk_points) // per_radius)
-    chunks = [slice(s, min(s + step, n_r)) for s in range(0, n_r, step)]
+    budget = int(CHUNK_POINTS if chunk_points is None else chunk_points)
+    per_value = max(1, int(math.ceil(_n_speeds_estimate(case, radii) * len(enabled))))
+    if coupling_axis is not None and per_value * n_cv > budget:
+        r_step, cv_step = 1, max(1, budget // per_value)
+    else:
+        r_step, cv_step = max(1, budget // (per_value * n_cv)), n_cv
+    chunks = [(slice(a, min(a + r_step, n_r)), slice(b, min(b + cv_step, n_cv)))
+              for a in range(0, n_r, r_step) for b in range(0, n_cv, cv_step)]
     total, done = len(loop_points) * len(chunks), 0
     shape = study.shape
     names = ("YQ_flange", "YQ_flange_speed_kmh", "YQ_flange_wheel", "SumY_abs_kN", "SumY_speed_kmh",
@@ -527,12 +568,9 @@ def study_steps(study: Study, chunk_points: int | None = None):
             c = c.set(axes[j].key, float(values[j][i]))
         d = check_and_derive(c)
         limits = assessment.limit_values(c, d)
-        cvar = None
-        if coupling_axis is not None:
-            ck = parse_coupling_key(axes[coupling_axis].key)
-            assert ck is not None
-            cvar = (ck[0], ck[1], values[coupling_axis])
-        for ch in chunks:
+        ck = parse_coupling_key(axes[coupling_axis].key) if coupling_axis is not None else None
+        for ch, cv in chunks:
+            cvar = (ck[0], ck[1], values[coupling_axis][cv]) if ck is not None and coupling_axis is not None else None
             block = _block(c, d, radii[ch] if radii is not None else None, cvar)
             # block axes (cases, radii, coupling values) -> the study's axes
             idx: list[Any] = [slice(None)] * (1 + len(axes))
@@ -540,6 +578,8 @@ def study_steps(study: Study, chunk_points: int | None = None):
                 idx[1 + j] = i
             if radius_axis is not None:
                 idx[1 + radius_axis] = ch
+            if coupling_axis is not None:
+                idx[1 + coupling_axis] = cv
             for name, x in block.items():
                 if coupling_axis is None:
                     x = x[:, :, 0]
@@ -580,6 +620,19 @@ def _n_speeds_estimate(case: Case, radii) -> float:
 # crossings
 # --------------------------------------------------------------------------------------------
 
+#: the limits a study checks: (name, the StudyCase quantity, the StudyResult limit, its words)
+_LIMITS = (("Nadal", "YQ_flange", "nadal", "Y/Q flange"), ("Y/Q limit", "YQ_flange", "yq_limit", "Y/Q flange"),
+           ("Prud'homme", "SumY_abs_kN", "prudhomme_kN", "|sum Y|"))
+
+
+def _limit_text(name: str, limit: float) -> str:
+    return f"{limit:.2f} kN" if name == "Prud'homme" else f"{limit:.3g}"
+
+
+def _unit_text(axis: Axis) -> str:
+    return f" {axis.unit}" if axis.unit and axis.unit != "-" else ""
+
+
 def crossings(result: StudyResult) -> list[Crossing]:
     """Where the worst Y/Q flange (Nadal, Y/Q limit) or |sum Y| (Prud'homme) crosses its limit
     along a 1-D study: linear interpolation of value - limit between neighbouring study points
@@ -590,8 +643,8 @@ def crossings(result: StudyResult) -> list[Crossing]:
     x = result.values[0]
     out: list[Crossing] = []
     for c in result.cases:
-        for name, value, limit in (("Nadal", c.YQ_flange, result.nadal), ("Y/Q limit", c.YQ_flange, result.yq_limit),
-                                   ("Prud'homme", c.SumY_abs_kN, result.prudhomme_kN)):
+        for name, quantity_key, limit_key, quantity in _LIMITS:
+            value, limit = getattr(c, quantity_key), getattr(result, limit_key)
             have = np.nonzero(np.isfinite(value))[0]
             for a, b in zip(have[:-1], have[1:]):
                 ga, gb = value[a] - limit[a], value[b] - limit[b]
@@ -603,13 +656,45 @@ def crossings(result: StudyResult) -> list[Crossing]:
                 below = ga > 0  # exceeded at the smaller input (x ascending or not: a comes first)
                 if x[b] < x[a]:
                     below = not below
-                unit = f" {axis.unit}" if axis.unit and axis.unit != "-" else ""
-                quantity = "|sum Y|" if name == "Prud'homme" else "Y/Q flange"
-                lim_text = f"{lc:.2f} kN" if name == "Prud'homme" else f"{lc:g}"
-                text = (f"({c.number}) {c.label}: {quantity} exceeds {lim_text} ({name}) "
-                        f"{'below' if below else 'above'} {axis.symbol} = {_round(xc)}{unit}")
-                out.append(Crossing(c.number, c.label, name, lc, xc, below, text))
+                where = f"{'below' if below else 'above'} {axis.symbol} = {_round(xc)}{_unit_text(axis)}"
+                lim_text = _limit_text(name, lc)
+                text = f"({c.number}) {c.label}: {quantity} exceeds {lim_text} ({name}) {where}"
+                out.append(Crossing(c.number, c.label, name, lc, xc, below, text, f"exceeds {lim_text} {where}"))
     return out
+
+
+def limit_lines(result: StudyResult) -> list[str]:
+    """What a 1-D study says about the limits, a line each: every crossing (``Crossing.text``);
+    every coupling case and limit exceeded at every study point with a value ("... exceeds 0.8
+    (Y/Q limit) over the whole range R = 320 ... 350 m", "... at R = 150 m" for one point); and
+    "no limit is exceeded ..." when no point exceeds one. The CLI, the workbook and the Study
+    tab all print these lines."""
+    if len(result.study.axes) != 1:
+        return []
+    axis = result.study.axes[0]
+    x = result.values[0]
+    unit = _unit_text(axis)
+    if x.size == 1:
+        span = f"at {axis.symbol} = {_round(float(x[0]))}{unit}"
+    else:
+        span = f"over the whole range {axis.symbol} = {_round(float(x.min()))} \u2026 {_round(float(x.max()))}{unit}"
+    lines = [cr.text for cr in result.crossings]
+    exceeded_somewhere = False
+    for c in result.cases:
+        for name, quantity_key, limit_key, quantity in _LIMITS:
+            value, limit = getattr(c, quantity_key), getattr(result, limit_key)
+            have = np.isfinite(value)
+            over = have & (value > limit)
+            exceeded_somewhere |= bool(over.any())
+            if have.any() and bool(np.all(over[have])):
+                worst = float(np.max(value[have] - limit[have]))
+                lines.append(f"({c.number}) {c.label}: {quantity} exceeds {_limit_text(name, float(limit[have][0]))} "
+                             f"({name}) {span} (by up to {_limit_text(name, worst)})")
+    if not exceeded_somewhere:
+        no = f"at {axis.symbol} = {_round(float(x[0]))}{unit}" if x.size == 1 else \
+            f"over {axis.symbol} = {_round(float(x.min()))} \u2026 {_round(float(x.max()))}{unit}"
+        lines.append(f"no limit is exceeded {no}")
+    return lines
 
 
 def _round(x: float) -> str:
@@ -664,6 +749,14 @@ def radius_speed_map_steps(case: Case, radii_m, speeds_kmh, chunk_radii: int = M
     joined: dict[str, Any] = {name: join(name, 0) for name in _GRID_PER_RADIUS}
     joined.update({name: join(name, 1) for name in _GRID_PER_CASE_RADIUS})
     return replace(parts[0], **joined)
+
+
+def case_admissible(grid: GridResult, k: int) -> np.ndarray:
+    """(radii, speeds) mask of the points where coupling case ``k`` (its row in the grid) has a
+    result the model stands behind: V <= V_max(R) and exactly one admissible contact state of
+    that case (``GridResult.admissible`` asks it of every case at once)."""
+    within = grid.speed_kmh[None, :] <= grid.vmax_kmh[:, None] + VMAX_MATCH_KMH
+    return grid.state_admissible[k] & within
 
 
 #: the heat map's grid (``heat_map_axes``)
