@@ -7,6 +7,8 @@
 * a 1000 x 1000 radius x speed map (10^6 points, sweep_grid);
 * a 51-point study over a key that is looped (wagon.pitch_m) and one that is vectorised as
   coupling rows (coupling[4].force_kN);
+* the Study tab's steps (study_tab.study_job: the study, then its heat map): the longest step,
+  how long the window waits at most, for a radius, a coupling-force and a looped study;
 on one core (thread pools limited to 1 before numpy loads). The paper case (paper variant).
 
     python benchmarks/bench_study.py [--repeat N]
@@ -18,6 +20,7 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ[var] = "1"
 
 import argparse  # noqa: E402
+import time  # noqa: E402
 
 import numpy as np  # noqa: E402
 from _timing import median_time, one_core  # noqa: E402
@@ -56,6 +59,25 @@ def main():
         s = Study(case, (Axis(key, lo, hi, 51),))
         t = median_time(lambda: run_study(s), args.repeat)
         print(f"study {key:<22} 51 points:          median {t * 1e3:6.1f} ms")
+
+    # the Study tab runs a study (then its heat map) one engine step at a time between the
+    # window's events: the longest step is how long the window can wait (goal: well under 100 ms)
+    from ykq_gui.study_tab import study_job
+    for key, lo, hi, n in (("track.radius_m", 100.0, 350.0, 51), ("track.radius_m", 100.0, 350.0, 20000),
+                           ("coupling[4].force_kN", 0.0, 400.0, 100000), ("wagon.pitch_m", 4.0, 10.0, 200)):
+        steps, longest, t_all = study_job(Study(case, (Axis(key, lo, hi, n),))), 0.0, time.perf_counter()
+        count = 0
+        while True:
+            t0 = time.perf_counter()
+            try:
+                next(steps)
+            except StopIteration:
+                break
+            longest = max(longest, time.perf_counter() - t0)
+            count += 1
+        total = time.perf_counter() - t_all
+        print(f"Study tab {key:<21} {n:>6} values: {count:>4} steps, longest {longest * 1e3:5.1f} ms, "
+              f"all {total:6.2f} s")
 
 
 if __name__ == "__main__":

@@ -646,10 +646,11 @@ def crossings(result: StudyResult) -> list[Crossing]:
         for name, quantity_key, limit_key, quantity in _LIMITS:
             value, limit = getattr(c, quantity_key), getattr(result, limit_key)
             have = np.nonzero(np.isfinite(value))[0]
-            for a, b in zip(have[:-1], have[1:]):
-                ga, gb = value[a] - limit[a], value[b] - limit[b]
-                if (ga > 0) == (gb > 0):
-                    continue
+            g = value[have] - limit[have]
+            change = np.nonzero((g[:-1] > 0) != (g[1:] > 0))[0]  # neighbours with a value on either side
+            for k in change:
+                a, b = have[k], have[k + 1]
+                ga, gb = g[k], g[k + 1]
                 t = ga / (ga - gb)
                 xc = float(x[a] + t * (x[b] - x[a]))
                 lc = float(limit[a] + t * (limit[b] - limit[a]))

@@ -253,10 +253,10 @@ class MainWindow(QMainWindow):
         self.setWindowModified(self.doc.modified)
 
     def commit_pending(self, keep_focus: bool = False) -> None:
-        """Commit what is typed but not yet committed in the focused form field (spin boxes
-        commit on Enter or focus out): the field loses the focus, which commits it."""
+        """Commit what is typed but not yet committed in the focused form or study field (spin
+        boxes commit on Enter or focus out): the field loses the focus, which commits it."""
         w = QApplication.focusWidget()
-        if w is None or not self.forms.isAncestorOf(w):
+        if w is None or not (self.forms.isAncestorOf(w) or self.study.isAncestorOf(w)):
             return
         w.clearFocus()
         if keep_focus and w.isVisible() and w.isEnabled():

@@ -20,12 +20,12 @@ running one is dropped) while the tab is shown; a hidden tab runs when it is sho
 
 from __future__ import annotations
 
-import math
 import time
 
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QObject, QRectF, Qt, QTimer, Signal
+from PySide6.QtGui import QBrush, QColor
 from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
@@ -46,8 +46,11 @@ from ykq_engine.study import (
     MAP_RADII,
     MAX_COUNT,
     RADIUS_KEY,
+    case_admissible,
     default_range,
     heat_map_axes,
+    inert_reason,
+    limit_lines,
     numeric_keys,
     radius_speed_map_steps,
     settings_problems,
@@ -62,6 +65,8 @@ from .plots import curve_style
 PROGRESS_DELAY_MS = 500
 #: the engine's chunk for the GUI: about 40 ms a step (docs/study.md, "Speed")
 GUI_CHUNK_POINTS = 25_000
+#: the swept-input list's role holding why an input has no effect on the case (None: it has)
+INERT_ROLE = Qt.UserRole + 1
 #: steps run per turn of the event loop until this much time has passed
 SLICE_S = 0.03
 #: what the line plot can show: (StudyCase attribute, the title, the left axis, the limits drawn as
@@ -103,6 +108,29 @@ def study_job(study):
             yield total + done, total + map_steps
     except CaseError as exc:  # the study stands without its map (a radius the case cannot take)
         return result, None, list(exc.problems)
+
+
+def limit_contour(data: np.ndarray, level: float, radii: np.ndarray, speeds: np.ndarray):
+    """The line where ``data`` (radii x speeds, NaN where blank) equals ``level``, as x, y arrays
+    of segment pairs in (R, V): marching squares (``pyqtgraph.functions.isocurve``) on the
+    grid, keeping only the cells whose four corners have a value, so that no line is drawn
+    along a blank (beyond V_max, not assessable)."""
+    finite = np.isfinite(data)
+    if not finite.any() or data.shape[0] < 2 or data.shape[1] < 2:
+        return np.zeros(0), np.zeros(0)
+    filled = np.where(finite, data, float(np.nanmin(data)) - 1.0)
+    segments = pg.functions.isocurve(filled, level, connected=False)
+    if not segments:
+        return np.zeros(0), np.zeros(0)
+    pts = np.asarray(segments, dtype=float)  # (n, 2 ends, 2): isocurve's coordinates are index + 0.5
+    mid = pts.mean(axis=1) - 0.5
+    i = np.clip(np.floor(mid[:, 0]).astype(int), 0, data.shape[0] - 2)
+    j = np.clip(np.floor(mid[:, 1]).astype(int), 0, data.shape[1] - 2)
+    keep = finite[i, j] & finite[i + 1, j] & finite[i, j + 1] & finite[i + 1, j + 1]
+    pts = pts[keep] - 0.5
+    dr = (radii[-1] - radii[0]) / (radii.size - 1)
+    dv = (speeds[-1] - speeds[0]) / (speeds.size - 1)
+    return (radii[0] + pts[..., 0] * dr).ravel(), (speeds[0] + pts[..., 1] * dv).ravel()
 
 
 class StepRunner(QObject):
@@ -166,6 +194,19 @@ class StepRunner(QObject):
         self.finished.emit(value, error)
 
 
+class CountSpin(QSpinBox):
+    """``study.count``: ``stepping`` is True while an arrow or wheel step changes the value."""
+
+    stepping = False
+
+    def stepBy(self, steps: int) -> None:
+        self.stepping = True
+        try:
+            super().stepBy(steps)
+        finally:
+            self.stepping = False
+
+
 class RangeSpin(FieldSpin):
     """``study.start`` / ``study.stop``: a number field with the unit and range of the swept input."""
 
@@ -201,6 +242,7 @@ class StudyTab(QWidget):
         self.map_problems: list = []
         self._running_case = None
         self._stale = False
+        self._spec_key: str | None = RADIUS_KEY  # the input whose unit and range start and stop show
         self.runner = StepRunner(self)
         self.runner.progress.connect(self._progress)
         self.runner.finished.connect(self._done)
@@ -220,12 +262,13 @@ class StudyTab(QWidget):
         self.key.activated.connect(self._key_chosen)
         self.start = RangeSpin("study.start", RADIUS_KEY, self)
         self.stop = RangeSpin("study.stop", RADIUS_KEY, self)
-        self.count = QSpinBox(objectName="study.count", minimum=1, maximum=MAX_COUNT)
+        self.count = CountSpin(objectName="study.count", minimum=1, maximum=MAX_COUNT)
         self.count.setKeyboardTracking(False)
         self.count.setToolTip(f"Values of the swept input, evenly spaced from start to stop (1 to {MAX_COUNT})")
         for w in (self.start, self.stop):
             w.committed.connect(self.edited)
-        self.count.valueChanged.connect(lambda n: self.edited.emit("study.count", int(n), False))
+        # arrow and wheel steps merge into one undo step, as FieldSpin's do
+        self.count.valueChanged.connect(lambda n: self.edited.emit("study.count", int(n), self.count.stepping))
         self.run_button = QPushButton("Run", objectName="study.run")
         self.run_button.setToolTip("Run the study of the current case")
         self.run_button.clicked.connect(self.run)
@@ -276,8 +319,10 @@ class StudyTab(QWidget):
         self.colour_bar = pg.ColorBarItem(values=(0.0, 1.0), colorMap=pg.colormap.get("viridis"),
                                           label="Y/Q flange [\u2013]", interactive=False)
         self.colour_bar.setImageItem(self.image, insert_in=mp)
-        self.isocurve = pg.IsocurveItem(level=0.8, pen=pg.mkPen("#ff1744", width=2.5))
-        self.isocurve.setParentItem(self.image)
+        self.contour = pg.PlotCurveItem(pen=pg.mkPen("#ff1744", width=2.5), connect="pairs")
+        self.contour.setZValue(5)
+        mp.addItem(self.contour)
+        self.contour_level: float | None = None
         self.readout = QLabel(MAP_NOTE, objectName="study.readout")
         self.readout.setToolTip("The heat map's value under the cursor")
         self.map_plot.scene().sigMouseMoved.connect(self._hover)
@@ -314,20 +359,27 @@ class StudyTab(QWidget):
         result stale."""
         self.case = case
         keys = numeric_keys(case)
-        if [self.key.itemData(i) for i in range(self.key.count())] != keys:
+        inert = [inert_reason(case, k) for k in keys]
+        if [(self.key.itemData(i), self.key.itemData(i, INERT_ROLE)) for i in range(self.key.count())] != \
+                list(zip(keys, inert)):
             self.key.blockSignals(True)
             self.key.clear()
-            for k in keys:
-                self.key.addItem(key_text(k), k)
+            for k, why in zip(keys, inert):
+                self.key.addItem(key_text(k) + (" \u2014 no effect here" if why else ""), k)
+                i = self.key.count() - 1
+                self.key.setItemData(i, why, INERT_ROLE)
+                if why:  # listed (a user may still want it), greyed, the reason as tooltip
+                    self.key.setItemData(i, QBrush(QColor("#8a8a8a")), Qt.ForegroundRole)
+                    self.key.setItemData(i, f"No effect on this case: {why}", Qt.ToolTipRole)
             self.key.blockSignals(False)
         st = case.study
         i = self.key.findData(st.key)
         self.key.setCurrentIndex(i)
-        if isinstance(st.key, str) and st.key in keys:
+        if isinstance(st.key, str) and st.key in keys and st.key != self._spec_key:
+            self._spec_key = st.key
             for w in (self.start, self.stop):
-                if w.toolTip() != self._tip(st.key, w.key):
-                    w.set_spec(st.key)
-                    w.setToolTip(self._tip(st.key, w.key))
+                w.set_spec(st.key)
+                w.setToolTip(self._tip(st.key, w.key))
         self.start.show_value(st.start)
         self.stop.show_value(st.stop)
         if isinstance(st.count, int) and not isinstance(st.count, bool):
@@ -349,7 +401,8 @@ class StudyTab(QWidget):
             if self.live.isChecked() and self.isVisible():
                 self._run_soon()
             elif self.result is not None and not self.runner.busy:
-                self.status.setText("The case has changed since this study: Run to update it.\n" + self._summary())
+                self.status.setStyleSheet("")
+                self.status.setText(self._summary())
 
     @staticmethod
     def _tip(key: str, name: str) -> str:
@@ -382,6 +435,11 @@ class StudyTab(QWidget):
             return
         problems = settings_problems(self.case)
         if problems:
+            self.runner.stop()  # a running study of older settings must not overwrite the refusal
+            self._running_case = None
+            self._delay.stop()
+            self.progress.hide()
+            self.cancel_button.hide()
             self._refused(problems)
             self.finished.emit()
             return
@@ -421,6 +479,8 @@ class StudyTab(QWidget):
             self._draw()
             self.status.setStyleSheet("")
             self.status.setText(self._summary())
+            if self._stale and self.live.isChecked() and self.isVisible():
+                self._run_soon()
         elif isinstance(error, list):
             self._refused(error)
         else:
@@ -430,6 +490,14 @@ class StudyTab(QWidget):
         self.finished.emit()
 
     def _refused(self, problems) -> None:
+        key = self.case.study.key if self.case is not None else None
+        for w, end in ((self.start, "start"), (self.stop, "stop")):
+            bad = [m for k, _v, m in problems if k == w.objectName() or (k == key and str(m).startswith(end))]
+            if bad:
+                w.setProperty("invalid", True)
+                w.setToolTip(w.toolTip().split("<br><b>problem:")[0] + f"<br><b>problem:</b> {bad[0]}")
+                w.style().unpolish(w)
+                w.style().polish(w)
         self.status.setText("Study refused: " + "; ".join(format_problem(*p) for p in problems)
                             + ("; the previous result is kept." if self.result is not None else "."))
         self.status.setStyleSheet("color: #b71c1c;")
@@ -439,24 +507,29 @@ class StudyTab(QWidget):
         r = self.result
         if r is None:
             return ""
-        a = r.study.axes[0]
-        lines = [x.text for x in r.crossings if x.limit_name != "Prud'homme"] or [
-            f"No Y/Q limit is crossed over {a.key} = {a.start:g} \u2026 {a.stop:g}."]
-        lines += [x.text for x in r.crossings if x.limit_name == "Prud'homme"]
+        lines = limit_lines(r)
+        lines[0] = lines[0][:1].upper() + lines[0][1:]
+        reason = inert_reason(r.study.case, r.study.axes[0].key)
+        if reason:
+            lines.append(f"{r.study.axes[0].key} has no effect on this case: {reason}.")
         if any(np.any(~c.all_admissible) for c in r.cases):
             lines.append("Hollow markers: a study point with a speed that has no single admissible contact state "
                          "(not assessable there; the worst value is over the other speeds).")
         if self.map_problems:
             lines.append("No heat map: " + "; ".join(format_problem(*p) for p in self.map_problems))
+        if r.study.case != self.case:
+            lines.insert(0, "The case has changed since this study: Run to update it.")
         return "\n".join(lines)
 
     def _fill_map_cases(self) -> None:
         labels = [f"({c.number}) {c.label}" for c in self.result.cases]
         if [self.map_case.itemText(i) for i in range(self.map_case.count())] != labels:
+            current = self.map_case.currentText()
             self.map_case.blockSignals(True)
             self.map_case.clear()
             self.map_case.addItems(labels)
-            self.map_case.setCurrentIndex(len(labels) - 1)  # the paper's worst case, (4)
+            # the case shown before, if it is still there; else the last (the paper's (4))
+            self.map_case.setCurrentIndex(labels.index(current) if current in labels else len(labels) - 1)
             self.map_case.blockSignals(False)
 
     def _draw(self) -> None:
@@ -500,7 +573,8 @@ class StudyTab(QWidget):
             text.setPos(float(np.min(x)), float(lv[0]))
             lp.addItem(text)
             top = max(top, float(np.max(lv)))
-        span = float(np.ptp(x)) or 1.0
+        raw_span = float(np.ptp(x))
+        span = raw_span or 1.0
         below_line: dict[str, int] = {}  # labels already under each limit line
         for cr in r.crossings:
             if cr.limit_name not in {n for n, *_ in limits}:
@@ -518,7 +592,12 @@ class StudyTab(QWidget):
                             fill=pg.mkBrush(255, 255, 255, 210))
             t.setPos(cr.value, cr.limit)
             lp.addItem(t)
-        lp.setXRange(float(np.min(x)), float(np.max(x)) if span > 0 else float(np.min(x)) + 1.0, padding=0.02)
+        x0 = float(np.min(x))
+        if raw_span > 0:
+            lp.setXRange(x0, float(np.max(x)), padding=0.02)
+        else:  # one study point: a window around it
+            half = 0.05 * abs(x0) or 1.0
+            lp.setXRange(x0 - half, x0 + half, padding=0)
         low *= 1.1
         height = (top - low) or 1.0
         # head room above the highest line for the legend (one row per case)
@@ -526,19 +605,19 @@ class StudyTab(QWidget):
 
     def _draw_map(self, *_) -> None:
         mp = self.map_plot.getPlotItem()
-        if self.map is None or self.result is None:
+        if self.map is None or self.result is None or not self.result.cases:
             self.image.clear()
-            self.isocurve.setData(None)
+            self.contour.setData([], [])
             self._map_data = None
             if self.map_problems:
                 mp.setTitle("No heat map (see below)", size="9pt")
             return
         g = self.map
-        k = max(0, self.map_case.currentIndex())
-        yq = np.where(g.admissible, g.YQ_flange[k], np.nan)
+        k = min(max(0, self.map_case.currentIndex()), len(self.result.cases) - 1)
+        yq = np.where(case_admissible(g, k), g.YQ_flange[k], np.nan)  # blank where this case is not assessable
         self._map_data = yq
         r, v = g.radius_m, g.speed_kmh
-        limit = float(self.result.yq_limit.flat[0])
+        limit = float(self.result.study.case.limits.yq_limit)  # the map is of the base case
         finite = yq[np.isfinite(yq)]
         hi = max(float(finite.max()) if finite.size else 1.0, limit * 1.05)
         lo = min(0.0, float(finite.min()) if finite.size else 0.0)
@@ -547,8 +626,8 @@ class StudyTab(QWidget):
         dv = (float(v[-1] - v[0]) / max(v.size - 1, 1)) or 1.0
         self.image.setRect(QRectF(float(r[0]) - dr / 2, float(v[0]) - dv / 2, dr * r.size, dv * v.size))
         self.colour_bar.setLevels((lo, hi))
-        self.isocurve.setData(np.nan_to_num(yq, nan=-math.inf if lo < 0 else -1.0))
-        self.isocurve.setLevel(limit)
+        self.contour_level = limit
+        self.contour.setData(*limit_contour(yq, limit, r, v))
         mp.setTitle(f"Y/Q flange of case {self.map_case.currentText().split(' ')[0]}; red line: {limit:g}", size="9pt")
 
     def _hover(self, pos) -> None:

@@ -11,7 +11,7 @@ from PySide6.QtCore import QPointF, Qt, QTimer
 from PySide6.QtWidgets import QMessageBox
 
 import ykq_engine
-from ykq_engine.study import MAP_RADII, MAP_SPEEDS, numeric_keys, run_study, settings_study
+from ykq_engine.study import MAP_RADII, MAP_SPEEDS, case_admissible, numeric_keys, run_study, settings_study
 from ykq_gui import study_tab
 
 from .helpers import widget
@@ -72,11 +72,16 @@ def test_a_radius_study_shows_the_engine_numbers_the_crossings_and_the_heat_map(
     assert tab.map.YQ_flange.shape == (4, MAP_RADII, MAP_SPEEDS)
     assert (tab.map.radius_m[0], tab.map.radius_m[-1]) == (100.0, 350.0)
     assert tab.map_case.currentText() == "(4) maximum initial screw tightening"
-    assert tab.isocurve.level == 0.8
+    assert tab.contour_level == 0.8
     grid = ykq_engine.sweep_grid(window.doc.case, tab.map.radius_m, tab.map.speed_kmh)
     shown = tab.image.image
-    np.testing.assert_array_equal(np.isfinite(shown), grid.admissible)
-    np.testing.assert_allclose(shown[grid.admissible], grid.YQ_flange[3][grid.admissible], rtol=0, atol=1e-12)
+    own = case_admissible(grid, 3)  # case (4)'s own points, not those of every case
+    np.testing.assert_array_equal(np.isfinite(shown), own)
+    assert np.sum(own & ~grid.admissible) > 0
+    np.testing.assert_allclose(shown[own], grid.YQ_flange[3][own], rtol=0, atol=1e-12)
+    # the limit contour: at R = 313 m and above, low speeds (docs/study.md), drawn from the grid
+    cx, cy = tab.contour.getData()
+    assert cx.size > 10 and 300.0 < float(np.min(cx)) < 320.0 and float(np.min(cy)) < 5.0
     # hover read-out: the value of the nearest grid point, or why there is none
     vb = tab.map_plot.getPlotItem().vb
     i, j = 80, 20
@@ -232,3 +237,95 @@ def test_the_map_falls_back_when_the_case_cannot_take_its_radii(window, qtbot, m
         tab.run()
     assert tab.map is None and tab.result.study.axes[0].key == "wagon.pitch_m"
     assert "No heat map: track.radius_m = 50: start: must be between 100 and 350 m" in tab.status.text()
+
+
+def test_the_limit_contour_follows_the_level_and_leaves_blanks_alone():
+    radii, speeds = np.linspace(100.0, 190.0, 10), np.linspace(0.0, 9.0, 10)
+    data = np.add.outer(np.arange(10.0), np.arange(10.0))  # i + j: the level 7.5 is a straight line
+    data[0:3, 4:7] = np.nan  # a blank on the line
+    x, y = study_tab.limit_contour(data, 7.5, radii, speeds)
+    i, j = (x - 100.0) / 10.0, y  # back to grid indices
+    np.testing.assert_allclose(i + j, 7.5, atol=1e-12)
+    # no segment in a cell with a blank corner: none with i < 3 and 3 < j < 7
+    assert x.size > 0 and not np.any((i < 3.0) & (j > 3.0) & (j < 7.0))
+    full_x, _ = study_tab.limit_contour(np.add.outer(np.arange(10.0), np.arange(10.0)), 7.5, radii, speeds)
+    assert full_x.size > x.size
+    # nothing at all: no line
+    assert study_tab.limit_contour(np.full((4, 4), np.nan), 0.8, radii[:4], speeds[:4])[0].size == 0
+
+
+def test_a_range_above_the_limit_everywhere_says_so(window, qtbot):
+    window.doc.push(window.doc.case.set("wagon.pitch_m", 4.0).set("study.start", 320.0).set("study.stop", 350.0)
+                    .set("study.count", 4), "above the limit")
+    tab = _study(window, qtbot)
+    assert ("(4) maximum initial screw tightening: Y/Q flange exceeds 0.8 (Y/Q limit) over the whole range "
+            "R = 320 \u2026 350 m") in tab.status.text()
+    assert "No limit" not in tab.status.text()
+
+
+def test_a_refusal_stops_a_running_study_and_an_old_result_says_so(window, qtbot, monkeypatch, tmp_path):
+    tab = _study(window, qtbot)
+    tab.live.setChecked(False)
+    window.doc.push(window.doc.case.set("study.key", "wagon.pitch_m").set("study.start", 4.0)
+                    .set("study.stop", 10.0).set("study.count", 5000), "long study")
+    tab.run()
+    assert tab.busy
+    tab.live.setChecked(True)
+    with qtbot.waitSignal(tab.finished, timeout=5000):
+        _type(qtbot, widget(window, "study.start"), "abc")
+    assert not tab.busy and not tab.progress.isVisible()
+    qtbot.wait(300)  # nothing overwrites the refusal
+    assert tab.status.text().startswith("Study refused: study.start = 'abc': must be a number")
+    # a study that ends after the case changed: the result says it is older than the case
+    tab.live.setChecked(False)
+    window.doc.push(window.doc.case.set("study.start", 4.0).set("study.count", 120), "shorter")
+    with qtbot.waitSignal(tab.finished, timeout=30000):
+        tab.run()
+        window.doc.edit("track.cant_deficiency_mm", 80.0)
+    assert tab.result.study.case != window.doc.case
+    assert tab.status.text().startswith("The case has changed since this study: Run to update it.")
+    warned = []  # and it is not exported as the case's
+    monkeypatch.setattr(QMessageBox, "warning", staticmethod(lambda *a: warned.append(a[2]) or QMessageBox.Ok))
+    assert not window.exports.export_study(tmp_path / "old.xlsx")
+    assert "no result of this case" in warned[0] and not (tmp_path / "old.xlsx").exists()
+
+
+def test_inputs_without_effect_are_marked_and_the_note_says_why(window, qtbot):
+    tab = _study(window, qtbot)
+    combo = widget(window, "study.key")
+    i = combo.findData("coupling[1].force_kN")
+    assert combo.itemText(i).endswith("\u2014 no effect here")
+    assert "BG = 0" in combo.itemData(i, Qt.ToolTipRole)
+    assert not combo.itemText(combo.findData("coupling[4].force_kN")).endswith("no effect here")
+    with qtbot.waitSignal(tab.finished, timeout=30000):
+        combo.setCurrentIndex(i)
+        combo.activated.emit(i)
+    assert ("coupling[1].force_kN has no effect on this case: coupling case (1) has BG = 0: M_TLC = BG F_TLC = 0 "
+            "whatever F_TLC (eq. 19).") in tab.status.text()
+    assert float(np.ptp(tab.result.cases[0].YQ_flange)) == 0.0
+
+
+def test_typed_study_values_are_committed_before_save_and_steps_merge(window, qtbot, tmp_path):
+    tab = _study(window, qtbot)
+    stop = widget(window, "study.stop")
+    stop.setFocus()
+    stop.lineEdit().selectAll()
+    qtbot.keyClicks(stop.lineEdit(), "340")  # no Enter
+    assert window.save_as(tmp_path / "typed.toml")
+    assert ykq_engine.load_case(tmp_path / "typed.toml").study.stop == 340.0
+    before = window.doc.undo_stack.count()
+    tab.count.stepBy(1)
+    tab.count.stepBy(1)
+    tab.count.stepBy(1)
+    assert window.doc.case.study.count == 54 and window.doc.undo_stack.count() == before + 1
+
+
+def test_no_enabled_coupling_case_is_a_refusal_not_a_crash(window, qtbot):
+    tab = _study(window, qtbot)
+    case = window.doc.case
+    for n in range(1, 5):
+        case = case.set(f"coupling[{n}].enabled", False)
+    with qtbot.waitSignal(tab.finished, timeout=30000):
+        window.doc.push(case, "none enabled")
+    assert tab.status.text().startswith("Study refused: coupling: no coupling case is enabled")
+    assert len(tab.result.cases) == 4  # the previous result
