@@ -586,10 +586,8 @@ class StudyTab(QWidget):
             # white ground: "(4) exceeds 0.8 above R = 313 m" (the whole text is listed below the plot)
             row = below_line.get(cr.limit_name, 0)
             below_line[cr.limit_name] = row + 1
-            words = cr.text.split(": ", 1)[1].replace(f" ({cr.limit_name})", "")
-            words = words.replace("Y/Q flange ", "").replace("|sum Y| ", "")
-            t = pg.TextItem(f"({cr.number}) {words}", color=colour, anchor=(1.0 if right else 0.0, -0.15 - 1.1 * row),
-                            fill=pg.mkBrush(255, 255, 255, 210))
+            t = pg.TextItem(f"({cr.number}) {cr.phrase}", color=colour,
+                            anchor=(1.0 if right else 0.0, -0.15 - 1.1 * row), fill=pg.mkBrush(255, 255, 255, 210))
             t.setPos(cr.value, cr.limit)
             lp.addItem(t)
         x0 = float(np.min(x))
