@@ -179,6 +179,9 @@ def test_a_bad_study_is_refused_with_the_engine_message_and_the_sweep_goes_on(wi
     assert tab.result is previous
     assert tab.status.text() == ("Study refused: track.radius_m = 50: start: must be between 100 and 350 m; "
                                  "the previous result is kept.")
+    start = widget(window, "study.start")
+    assert start.property("invalid") is True and "must be between 100 and 350 m" in start.toolTip()
+    assert not widget(window, "study.stop").property("invalid")
     with qtbot.waitSignal(tab.finished, timeout=30000):
         _type(qtbot, widget(window, "study.start"), "abc")
     qtbot.wait(20)
