@@ -272,15 +272,28 @@ class _Evaluator:
         return p1 if y2_mm is not None else p2
 
 
+def _halvings(width, tol):
+    """Per element, the number of halvings that bring a bracket of ``width`` to ``tol`` or less:
+    ceil(log2(width / tol)), at least 1 (also for a non-finite width). Exact: from np.frexp
+    (x = m 2^e, 0.5 <= m < 1), not from a rounded log2."""
+    m, e = np.frexp(np.maximum(width, tol) / tol)
+    n = np.maximum(1, e - (m == 0.5))
+    return np.where(np.isfinite(width), n, 1)
+
+
 def _bisect(fn, lo, hi, tol):
-    """x in [lo, hi] (arrays) where fn changes sign from > 0 (at lo) to <= 0 (at hi), to tol."""
-    width = float(np.max(hi - lo)) if np.size(lo) else 0.0
-    n_iter = max(1, int(np.ceil(np.log2(max(width, tol) / tol))))
-    for _ in range(n_iter):
+    """x in [lo, hi] (arrays) where fn changes sign from > 0 (at lo) to <= 0 (at hi), to tol.
+    Each element halves its own bracket ``_halvings(hi - lo, tol)`` times and is then frozen
+    while the wider brackets go on, so its result depends on its own bracket only, never on the
+    other points solved with it (a chunk, a grid, a one-point study)."""
+    lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+    n = _halvings(hi - lo, tol)
+    for k in range(int(np.max(n)) if n.size else 0):
         mid = 0.5 * (lo + hi)
         right = fn(mid) > 0.0  # root beyond mid
-        lo = np.where(right, mid, lo)
-        hi = np.where(right, hi, mid)
+        going = k < n  # this element has halvings left
+        lo = np.where(going & right, mid, lo)
+        hi = np.where(going & ~right, mid, hi)
     return 0.5 * (lo + hi)
 
 
@@ -447,14 +460,7 @@ def solve(m: Model, f_kN, m_tlc_kNm, n_e_kN, n_i_kN, eta_m, f_c_kN=None) -> Equi
     if np.any(free):
         sub = ev.subset(shape, free)
         lo, hi = p[free], np.broadcast_to(m.p_secant_m, shape)[free]
-        width = float(np.max(hi - lo))
-        n_iter = max(1, int(np.ceil(np.log2(max(width, BISECTION_TOL_M) / BISECTION_TOL_M))))
-        for _ in range(n_iter):
-            mid = 0.5 * (lo + hi)
-            right = sub.free_residual(mid) > 0.0  # root beyond mid
-            lo = np.where(right, mid, lo)
-            hi = np.where(right, hi, mid)
-        p_free = 0.5 * (lo + hi)
+        p_free = _bisect(sub.free_residual, lo, hi, BISECTION_TOL_M)  # root of g (eqs. 20-22)
         p[free] = p_free
         f1, f2 = sub.states(p_free)
         ax1.patch(free, f1)
