@@ -329,8 +329,8 @@ def test_sweep_grid_uses_the_same_solver():
                          .set("speed.step_kmh", 1.0), 300.0, 0.6341)
     cr = ykq_engine.sweep(case).cases[0]
     grid = ykq_engine.sweep_grid(case, [150.0], cr.speed_kmh)
-    np.testing.assert_allclose(grid.Y1_kN[0, 0], cr.Y1_kN, rtol=0, atol=1e-9)
-    np.testing.assert_allclose(grid.YQ_flange[0, 0], cr.YQ_flange, rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(grid.Y1_kN[0, 0], cr.Y1_kN)
+    np.testing.assert_array_equal(grid.YQ_flange[0, 0], cr.YQ_flange)
     assert list(equilibrium.POSITION_NAMES[grid.position[0, 0]]) == list(cr.position)
     np.testing.assert_array_equal(grid.state_admissible[0, 0], cr.admissible)
     # the exterior wind's states are reported (axle 1 on the exterior rail: the smaller Y1);

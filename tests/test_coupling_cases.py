@@ -112,7 +112,7 @@ def test_the_radius_study_follows_the_geometry_per_radius():
     for k, r in enumerate(radii):  # the grid at R equals the sweep of the case at R
         cr = ykq_engine.sweep(geometry_case(r).set("speed.first_kmh", 10.0).set("speed.include_vmax", False))
         for n in range(4):
-            assert grid.Y1_kN[n, k, 0] == pytest.approx(float(cr.cases[n].Y1_kN[0]), abs=1e-9)
+            assert grid.Y1_kN[n, k, 0] == float(cr.cases[n].Y1_kN[0])
 
 
 # ------------------------------------------------------------------ both ends, uniform curve

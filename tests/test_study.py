@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import ykq_engine
-from ykq_engine import CaseError
+from ykq_engine import CaseError, equilibrium
 from ykq_engine.assessment import assess
 from ykq_engine.study import (
     Axis,
@@ -28,8 +28,6 @@ from ykq_engine.study import (
     study_problems,
     study_steps,
 )
-
-TOL = 1e-8  # the free positions' bisection runs to 1e-10 m; its iteration count follows the batch
 
 
 def _sweep_worst(case):
@@ -54,7 +52,7 @@ def _study_at(result, number, i):
 def _assert_same(study_values, sweep_values):
     *nums_a, ok_a = study_values
     *nums_b, ok_b = sweep_values
-    np.testing.assert_allclose(nums_a, nums_b, rtol=0, atol=TOL)
+    np.testing.assert_array_equal(nums_a, nums_b)
     assert ok_a == ok_b
 
 
@@ -73,9 +71,9 @@ def test_a_study_of_one_point_equals_the_plain_sweep(key, value):
         _assert_same(_study_at(result, cv.number, 0), direct[cv.number])
         sc = result.by_number(cv.number)
         nadal, yq_limit, prud = cv.checks
-        assert sc.margin_nadal[0] == pytest.approx(nadal.margin, abs=TOL)
-        assert sc.margin_yq_limit[0] == pytest.approx(yq_limit.margin, abs=TOL)
-        assert sc.margin_prudhomme_kN[0] == pytest.approx(prud.margin, abs=TOL)
+        assert sc.margin_nadal[0] == nadal.margin
+        assert sc.margin_yq_limit[0] == yq_limit.margin
+        assert sc.margin_prudhomme_kN[0] == prud.margin
         assert sc.verdict[0] == cv.verdict
         assert yq_limit.limit == result.yq_limit[0]
 
@@ -117,12 +115,12 @@ def test_two_swept_inputs_in_either_order_give_the_one_input_studies():
     for j, f in enumerate(force.values):
         one = run_study(Study(case.set(force.key, float(f)), (radius,)))
         for a, b in zip(rf.cases, one.cases):
-            np.testing.assert_allclose(a.YQ_flange[:, j], b.YQ_flange, atol=TOL)
-            np.testing.assert_allclose(a.Y1_kN[:, j], b.Y1_kN, atol=TOL)
+            np.testing.assert_array_equal(a.YQ_flange[:, j], b.YQ_flange)
+            np.testing.assert_array_equal(a.Y1_kN[:, j], b.Y1_kN)
     # a looped key (pitch) with the radius
     pr = run_study(Study(case, (Axis("wagon.pitch_m", 5.0, 9.0, 2), radius)))
     one = run_study(Study(case.set("wagon.pitch_m", 5.0), (radius,)))
-    np.testing.assert_allclose(pr.cases[0].SumY_abs_kN[0], one.cases[0].SumY_abs_kN, atol=TOL)
+    np.testing.assert_array_equal(pr.cases[0].SumY_abs_kN[0], one.cases[0].SumY_abs_kN)
 
 
 def test_a_crossing_agrees_with_direct_sweeps_on_both_sides():
@@ -227,7 +225,48 @@ def test_large_radius_studies_run_in_chunks_with_the_same_numbers():
     # so 600 points are 3 radii a chunk: 14 chunks for the 40 radii
     assert calls[0] == len(calls) == 14
     for a, b in zip(whole.cases, chunked.cases):
-        np.testing.assert_allclose(a.YQ_flange, b.YQ_flange, atol=TOL)
+        np.testing.assert_array_equal(a.YQ_flange, b.YQ_flange)
+
+
+def test_a_point_gives_the_same_numbers_in_any_batch():
+    """Each bisection stops on its own bracket (equilibrium._bisect), so a (case, radius, speed)
+    point gives bit-identical numbers whichever other points are solved with it. With a = 6 m,
+    a cant deficiency of 130 mm, the consistent variant and the worst wind there are free
+    positions below V_max, and their brackets [p_c, p_s] take 32 halvings to 1e-10 m at
+    R = 100 m (0.39 m wide) and 33 at 150 and 350 m (0.58 and 0.78 m): the widest bracket of
+    the batch, as the count was taken before, changes the points at 100 m in the last digits."""
+    case = (ykq_engine.paper_case().set("method.variant", "consistent").set("track.wind_direction", "worst")
+            .set("wagon.pitch_m", 6.0).set("track.cant_deficiency_mm", 130.0))
+    # a radius-and-speed grid of one radius against the same radius among others
+    speeds = np.linspace(0.0, 40.0, 21)
+    three = ykq_engine.sweep_grid(case, [100.0, 150.0, 350.0], speeds)
+    for k, radius in enumerate([100.0, 150.0]):
+        one = ykq_engine.sweep_grid(case, [radius], speeds)
+        assert np.count_nonzero(one.position == equilibrium.FREE) >= 3
+        for name in ("Y1_kN", "YQ_flange", "position", "configuration", "state_admissible"):
+            np.testing.assert_array_equal(getattr(one, name)[:, 0], getattr(three, name)[:, k], err_msg=name)
+    # a radius study in chunks of 600 points (3 radii) against one solve of all 40 radii
+    study = Study(case, (Axis("track.radius_m", 100.0, 350.0, 40),))
+    whole, chunked = run_study(study), run_study(study, chunk_points=600)
+    names = ("YQ_flange", "YQ_flange_speed_kmh", "SumY_abs_kN", "Y1_kN", "margin_nadal", "margin_yq_limit",
+             "margin_prudhomme_kN")
+    for a, b in zip(whole.cases, chunked.cases):
+        for name in names:
+            np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+    # the study's largest Y/Q of case (3) sits on free positions (at V_max) from R = 250 m on
+    at_free = 0
+    for i, radius in enumerate(study.axes[0].values):
+        cr = ykq_engine.sweep(case.set("track.radius_m", float(radius))).by_number(3)
+        k = int(np.flatnonzero(cr.speed_kmh == whole.by_number(3).YQ_flange_speed_kmh[i])[0])
+        at_free += cr.position[k] == "free"
+    assert at_free >= 10
+    # a one-point study at 350 m gives the plain sweep and the 40-radius study's last radius
+    single = run_study(Study(case.set("track.radius_m", 350.0), (Axis("track.radius_m", 350.0, 350.0, 1),)))
+    direct = _sweep_worst(case.set("track.radius_m", 350.0))
+    for a, b in zip(single.cases, whole.cases):
+        _assert_same(_study_at(single, a.number, 0), direct[a.number])
+        for name in names:
+            np.testing.assert_array_equal(getattr(a, name)[0], getattr(b, name)[-1], err_msg=name)
 
 
 def test_radius_speed_map_is_sweep_grid():
