@@ -288,12 +288,17 @@ def _bisect(fn, lo, hi, tol):
     other points solved with it (a chunk, a grid, a one-point study)."""
     lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
     n = _halvings(hi - lo, tol)
-    for k in range(int(np.max(n)) if n.size else 0):
+    n_min, n_max = (int(np.min(n)), int(np.max(n))) if n.size else (0, 0)
+    for k in range(n_max):
         mid = 0.5 * (lo + hi)
         right = fn(mid) > 0.0  # root beyond mid
-        going = k < n  # this element has halvings left
-        lo = np.where(going & right, mid, lo)
-        hi = np.where(going & ~right, mid, hi)
+        if k < n_min:  # every element has halvings left
+            lo = np.where(right, mid, lo)
+            hi = np.where(right, hi, mid)
+        else:  # the elements done keep their bracket
+            going = k < n
+            lo = np.where(going & right, mid, lo)
+            hi = np.where(going & ~right, mid, hi)
     return 0.5 * (lo + hi)
 
 
