@@ -25,7 +25,7 @@ from ykq_engine import Case, wind
 from ykq_engine.case import parse_coupling_key
 from ykq_engine.coupling import PRESETS
 
-from .labels import WIND_DIRECTIONS, label, modified_name
+from .labels import WIND_DIRECTIONS, edit_text, label, modified_name
 
 
 class CaseCommand(QUndoCommand):
@@ -80,8 +80,7 @@ class CaseDocument(QObject):
         if old == value and type(old) is type(value):
             return False
         new = self.case.set(key, value)
-        shown = "from rule" if value is None else value
-        text = f"{label(key)} = {shown}"
+        text = edit_text(self.case, key, value)
         wind_switched = (key == "method.variant" and value == "consistent" and self.case.method.variant == "paper"
                          and self.case.track.wind_direction == wind.PAPER)
         if wind_switched:

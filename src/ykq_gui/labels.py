@@ -117,6 +117,18 @@ def tooltip(key: str) -> str:
     return "<br>".join(parts)
 
 
+def edit_text(case, key: str, value) -> str:
+    """What an undo step of one field reads: "Curve radius R = 187.3 m", "Study: from = 120 m"
+    (the study's ends in the unit of the input it sweeps), "Wind direction = worst"."""
+    shown = "from rule" if value is None else value
+    unit_key = case.study.key if key in ("study.start", "study.stop") else key
+    spec = FIELDS.get(spec_key(unit_key)) if isinstance(unit_key, str) else None
+    if spec is not None and spec.unit not in ("", "-") and isinstance(value, (int, float)) \
+            and not isinstance(value, bool):
+        shown = f"{value:g} {nice_unit(spec.unit)}"
+    return f"{label(key)} = {shown}"
+
+
 def label(key: str) -> str:
     """The label beside a key's widget (and in undo texts): ``coupling[2].force_kN`` -> "F_TLC"."""
     return LABELS.get(spec_key(key), spec_key(key).split(".", 1)[-1])

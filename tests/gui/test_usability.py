@@ -315,3 +315,17 @@ def test_a_value_out_of_range_gives_no_runtime_warning(window, qtbot, recwarn):
     assert window.doc.case.track.radius_m == -5.0
     assert widget(window, "derived.vmax_kmh", QLabel).text() == "V_max = \u2013 km/h"
     assert not [w for w in recwarn.list if issubclass(w.category, RuntimeWarning)]
+
+
+def test_undo_texts_carry_the_unit(window):
+    window.doc.edit("track.radius_m", 187.5)
+    assert window.doc.undo_stack.undoText() == "Curve radius R = 187.5 m"
+    window.doc.edit("study.key", "coupling[4].force_kN")
+    window.doc.edit("study.start", 120.0)
+    assert window.doc.undo_stack.undoText() == "Study: from = 120 kN"  # the swept input's unit
+    window.doc.edit("study.count", 9)
+    assert window.doc.undo_stack.undoText() == "Study: values = 9"
+    window.doc.edit("track.cant_mm", None)
+    window.doc.edit("track.cant_mm", 40.0)
+    window.doc.edit("track.cant_mm", None)
+    assert window.doc.undo_stack.undoText() == "Cant h = from rule"
