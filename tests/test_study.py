@@ -405,9 +405,12 @@ def test_a_study_without_an_enabled_coupling_case_is_refused():
 _EXAMPLES = Path(__file__).parents[1] / "examples"
 
 
-@pytest.mark.parametrize("make", [ykq_engine.paper_case, ykq_engine.Case,
-                                  lambda: ykq_engine.load_case(_EXAMPLES / "car7216_uic60_r150.toml")],
-                         ids=["paper", "new", "pair"])
+@pytest.mark.parametrize("make", [
+    ykq_engine.paper_case, ykq_engine.Case, lambda: ykq_engine.load_case(_EXAMPLES / "car7216_uic60_r150.toml"),
+    lambda: ykq_engine.paper_case().set("method.coupling_model", "both_ends").set("coupling[4].train_force_kN", 80.0),
+    lambda: ykq_engine.Case().set("method.coupling_model", "both_ends"),
+    lambda: ykq_engine.Case().set("coupling[3].tightening", "entered").set("coupling[3].tightening_mm", 20.0),
+], ids=["paper", "new", "pair", "paper-both-ends", "new-both-ends", "tightening-entered"])
 def test_every_input_called_inert_changes_nothing(make):
     case = make()
     inert = [k for k in numeric_keys(case) if inert_reason(case, k)]
@@ -425,7 +428,10 @@ def test_every_input_called_inert_changes_nothing(make):
                 np.testing.assert_array_equal(getattr(x, name), getattr(y, name), err_msg=f"{key}: {name}")
     assert checked >= len(inert) - 1
     # and inputs that do act are not called inert
-    for key in ("track.radius_m", "wagon.pitch_m", "coupling[4].force_kN", "contact.friction_c0"):
+    acting = ["track.radius_m", "wagon.pitch_m", "contact.friction_c0"]
+    if case.method.coupling_model == "one_end":
+        acting.append("coupling[4].force_kN")
+    for key in acting:
         assert inert_reason(case, key) is None
 
 
@@ -466,3 +472,48 @@ def test_a_file_with_a_bad_field_and_a_bad_study_key_names_both():
     with pytest.raises(CaseError) as exc:
         ykq_engine.loads_case(text)
     assert [p[0] for p in exc.value.problems] == ["wagon.pitch_m", "study.key"]
+
+
+def test_a_coupling_force_study_of_a_geometry_case_uses_the_forces_it_sweeps():
+    # Case(): the B36 cases take F from the geometry; a swept F_TLC is the one used, as Case.set
+    case = ykq_engine.Case()
+    values = (100.0, 200.0, 300.0)
+    result = run_study(Study(case, (Axis("coupling[4].force_kN", 100.0, 300.0, 3),)))
+    for i, v in enumerate(values):
+        sweep = ykq_engine.sweep(case.set("coupling[4].force_kN", v)).cases[3]
+        assert result.cases[3].YQ_flange[i] == pytest.approx(float(np.max(np.where(sweep.admissible, sweep.YQ_flange,
+                                                                                    -np.inf))), abs=TOL)
+    assert np.ptp(result.cases[3].YQ_flange) > 0.1
+    # the two orders of a 2-D coupling study are the same numbers
+    a = run_study(Study(case, (Axis("coupling[4].force_kN", 100.0, 300.0, 3), Axis("coupling[4].bg_m", 0.3, 0.9, 2))))
+    b = run_study(Study(case, (Axis("coupling[4].bg_m", 0.3, 0.9, 2), Axis("coupling[4].force_kN", 100.0, 300.0, 3))))
+    np.testing.assert_allclose(a.cases[3].YQ_flange, b.cases[3].YQ_flange.T, rtol=0, atol=TOL)
+
+
+def test_a_flange_angle_study_on_a_profile_pair_takes_every_angle_given():
+    case = ykq_engine.load_case(_EXAMPLES / "car7216_uic60_r150.toml")
+    result = run_study(Study(case, (Axis("limits.flange_angle_deg", 60.0, 80.0, 5),)))
+    # Nadal's limit (tan g - mu) / (1 + mu tan g), mu = 0.36, at 60, 65, 70, 75, 80 degrees: rising, 1.20 at 70
+    t = np.tan(np.radians(np.linspace(60.0, 80.0, 5)))
+    np.testing.assert_allclose(result.nadal, (t - 0.36) / (1 + 0.36 * t), rtol=1e-12)
+    assert result.nadal[2] == pytest.approx(1.20, abs=0.005)
+
+
+def test_limit_lines_for_points_without_a_value_and_limits_that_vary():
+    case = ykq_engine.paper_case().set("speed.first_kmh", 4.0).set("speed.step_kmh", 50.0) \
+        .set("speed.include_vmax", False)
+    result = run_study(Study(case, (Axis("track.radius_m", 200.0, 201.0, 3),)))
+    assert np.all(np.isnan(result.cases[3].YQ_flange))
+    lines = limit_lines(result)
+    assert ("(4) maximum initial screw tightening: not assessable at every point (3) (no speed with exactly one "
+            "admissible contact state)") in lines
+    assert lines[-1] == "no limit is exceeded at the assessable points over R = 200 \u2026 201 m"
+    # Prud'homme's limit follows the wheel load: given as its range
+    varying = run_study(Study(ykq_engine.paper_case(), (Axis("wagon.wheel_load_t", 1.0, 1.6, 4),)))
+    assert any("|sum Y| exceeds its limit (14.17 kN \u2026 17.57 kN) (Prud'homme) over the whole range" in line
+               for line in limit_lines(varying))
+    # a range with equal ends is one radius
+    same = run_study(Study(ykq_engine.paper_case(), (Axis("track.radius_m", 340.0, 340.0, 3),)))
+    assert limit_lines(same)[-1] == "no limit is exceeded at R = 340 m"
+    r, _ = heat_map_axes(same.study)
+    assert (r[0], r[-1]) == (100.0, 350.0)

@@ -152,6 +152,15 @@ def numeric_keys(case: Case) -> list[str]:
     return out
 
 
+def at_value(case: Case, key: str, value: float) -> Case:
+    """The case at one study point: ``Case.set``, except that a swept flange angle is always the
+    angle given (``Case.set`` turns ``limits.flange_angle_from_profile`` off only for a value
+    that differs from the case's, so the case's own value would take the pair's angle)."""
+    if key == "limits.flange_angle_deg":
+        case = case.set("limits.flange_angle_from_profile", False)
+    return case.set(key, float(value))
+
+
 def _key_problems(case: Case, key: str) -> list[tuple[str, object, str]]:
     """Why ``key`` cannot be swept for ``case`` (an unknown key with the closest one, a
     non-numeric input, a coupling case the case does not have); empty when it can."""
@@ -229,7 +238,7 @@ def study_problems(study: Study) -> list[tuple[str, object, str]]:
     ends = [(a.key, v) for a in study.axes for v in sorted({a.start, a.stop})]
     for key, v in ends:
         try:
-            check_and_derive(case.set(key, float(v)))
+            check_and_derive(at_value(case, key, v))
         except CaseError as exc:
             out.extend((k, val, f"{m} (with {key} = {v:g})") for k, val, m in exc.problems)
     return out
@@ -280,6 +289,14 @@ def inert_reason(case: Case, key: str) -> str | None:
     c, n = case.couplings[ck[0]], ck[0] + 1
     if not c.enabled:
         return f"coupling case ({n}) is not enabled"
+    if c.force_from == "entered" and case.method.coupling_model == "both_ends" and \
+            ck[1] in ("compression_mm", "force_kN", "bg_m", "tightening_mm"):
+        return (f"with the both-ends model the couples of coupling case ({n}) cancel: only its train force "
+                "and the coupling angle enter (CG11)")
+    if c.force_from == "geometry" and (ck[1] == "compression_mm" or
+                                       (ck[1] == "tightening_mm" and c.tightening != "entered")):
+        return (f"coupling case ({n}) takes C_T and F from the coupling geometry at its tightening level"
+                + (f" ({c.tightening})" if ck[1] == "tightening_mm" else ""))
     if c.force_from != "entered" or case.method.coupling_model != "one_end":
         return None
     # entered forces, one end (eq. 19): M_TLC = BG F_TLC, nothing else of the coupling case enters
@@ -455,7 +472,9 @@ def _block(case: Case, d: Derived, radii: np.ndarray | None, cvar) -> dict[str, 
         n_cv = len(values)
         if index in enabled:
             vary_row = enabled.index(index)
-            base = case.couplings[index]
+            # the swept coupling case as Case.set makes it (a typed F_TLC of a case whose forces
+            # come from the geometry is the one used: force_from becomes "entered"), each value
+            base = case.set(f"coupling[{index + 1}].{name}", float(values[0])).couplings[index]
             couplings = [c for i, c in zip(enabled, couplings) if i != index] + \
                 [replace(base, **{name: float(v)}) for v in values]
     at = curve(case, r.reshape(-1, 1))
@@ -565,7 +584,7 @@ def study_steps(study: Study, chunk_points: int | None = None):
     for lp in loop_points:
         c = case
         for j, i in zip(loop, lp):
-            c = c.set(axes[j].key, float(values[j][i]))
+            c = at_value(c, axes[j].key, values[j][i])
         d = check_and_derive(c)
         limits = assessment.limit_values(c, d)
         ck = parse_coupling_key(axes[coupling_axis].key) if coupling_axis is not None else None
@@ -667,34 +686,48 @@ def crossings(result: StudyResult) -> list[Crossing]:
 def limit_lines(result: StudyResult) -> list[str]:
     """What a 1-D study says about the limits, a line each: every crossing (``Crossing.text``);
     every coupling case and limit exceeded at every study point with a value ("... exceeds 0.8
-    (Y/Q limit) over the whole range R = 320 ... 350 m", "... at R = 150 m" for one point); and
-    "no limit is exceeded ..." when no point exceeds one. The CLI, the workbook and the Study
-    tab all print these lines."""
+    (Y/Q limit) over the whole range R = 320 ... 350 m", "... at R = 150 m" for one point, "...
+    at every assessable point" when some have no value; a limit that varies along the study is
+    given as its range); every case with study points without a value ("not assessable at 2 of
+    3 points"); and "no limit is exceeded ..." (at the assessable points, when some are not)
+    when no point exceeds one. The CLI, the workbook and the Study tab print these lines."""
     if len(result.study.axes) != 1:
         return []
     axis = result.study.axes[0]
     x = result.values[0]
     unit = _unit_text(axis)
-    if x.size == 1:
-        span = f"at {axis.symbol} = {_round(float(x[0]))}{unit}"
-    else:
-        span = f"over the whole range {axis.symbol} = {_round(float(x.min()))} \u2026 {_round(float(x.max()))}{unit}"
+    one = float(x.min()) == float(x.max())
+    where = f"at {axis.symbol} = {_round(float(x[0]))}{unit}" if one else \
+        f"over {axis.symbol} = {_round(float(x.min()))} \u2026 {_round(float(x.max()))}{unit}"
     lines = [cr.text for cr in result.crossings]
     exceeded_somewhere = False
+    missing_somewhere = False
     for c in result.cases:
+        have_any = np.zeros(x.shape, dtype=bool)
         for name, quantity_key, limit_key, quantity in _LIMITS:
             value, limit = getattr(c, quantity_key), getattr(result, limit_key)
             have = np.isfinite(value)
+            have_any |= have
             over = have & (value > limit)
             exceeded_somewhere |= bool(over.any())
             if have.any() and bool(np.all(over[have])):
+                lo, hi = float(np.min(limit[have])), float(np.max(limit[have]))
+                lim = _limit_text(name, lo) if _limit_text(name, lo) == _limit_text(name, hi) else \
+                    f"its limit ({_limit_text(name, lo)} \u2026 {_limit_text(name, hi)})"
+                span = ("at every assessable point " + where) if not have.all() else \
+                    (where if one else where.replace("over ", "over the whole range ", 1))
                 worst = float(np.max(value[have] - limit[have]))
-                lines.append(f"({c.number}) {c.label}: {quantity} exceeds {_limit_text(name, float(limit[have][0]))} "
-                             f"({name}) {span} (by up to {_limit_text(name, worst)})")
+                lines.append(f"({c.number}) {c.label}: {quantity} exceeds {lim} ({name}) {span} "
+                             f"(by up to {_limit_text(name, worst)})")
+        if not have_any.all():
+            missing_somewhere = True
+            n_missing, n = int(np.sum(~have_any)), x.size
+            count = "at the study's one point" if n == 1 else (f"at every point ({n})" if n_missing == n
+                                                               else f"at {n_missing} of {n} points")
+            lines.append(f"({c.number}) {c.label}: not assessable {count} (no speed with exactly one "
+                         "admissible contact state)")
     if not exceeded_somewhere:
-        no = f"at {axis.symbol} = {_round(float(x[0]))}{unit}" if x.size == 1 else \
-            f"over {axis.symbol} = {_round(float(x.min()))} \u2026 {_round(float(x.max()))}{unit}"
-        lines.append(f"no limit is exceeded {no}")
+        lines.append("no limit is exceeded " + ("at the assessable points " if missing_somewhere else "") + where)
     return lines
 
 
@@ -767,10 +800,10 @@ MAP_RADIUS_RANGE_M = (100.0, 350.0)  # Table 1's radii
 
 def heat_map_axes(study: Study) -> tuple[np.ndarray, np.ndarray]:
     """The radii and speeds of a study's heat map: the study's radius range when it sweeps the
-    radius (with more than one value), else Table 1's (within Table 1 unless the case gives
+    radius (over more than one radius), else Table 1's (within Table 1 unless the case gives
     S), ``MAP_RADII`` of them; ``MAP_SPEEDS`` speeds from 0 to the largest V_max over them."""
     case = study.case
-    r_axis = next((a for a in study.axes if a.key == RADIUS_KEY and a.count > 1), None)
+    r_axis = next((a for a in study.axes if a.key == RADIUS_KEY and a.count > 1 and a.start != a.stop), None)
     lo, hi = (min(r_axis.start, r_axis.stop), max(r_axis.start, r_axis.stop)) if r_axis else MAP_RADIUS_RANGE_M
     if case.track.overwidening_mm is None:
         lo, hi = max(lo, MAP_RADIUS_RANGE_M[0]), min(hi, MAP_RADIUS_RANGE_M[1])
