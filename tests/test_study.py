@@ -520,13 +520,12 @@ def test_a_coupling_force_study_of_a_geometry_case_uses_the_forces_it_sweeps():
     result = run_study(Study(case, (Axis("coupling[4].force_kN", 100.0, 300.0, 3),)))
     for i, v in enumerate(values):
         sweep = ykq_engine.sweep(case.set("coupling[4].force_kN", v)).cases[3]
-        assert result.cases[3].YQ_flange[i] == pytest.approx(float(np.max(np.where(sweep.admissible, sweep.YQ_flange,
-                                                                                    -np.inf))), abs=TOL)
+        assert result.cases[3].YQ_flange[i] == float(np.max(np.where(sweep.admissible, sweep.YQ_flange, -np.inf)))
     assert np.ptp(result.cases[3].YQ_flange) > 0.1
     # the two orders of a 2-D coupling study are the same numbers
     a = run_study(Study(case, (Axis("coupling[4].force_kN", 100.0, 300.0, 3), Axis("coupling[4].bg_m", 0.3, 0.9, 2))))
     b = run_study(Study(case, (Axis("coupling[4].bg_m", 0.3, 0.9, 2), Axis("coupling[4].force_kN", 100.0, 300.0, 3))))
-    np.testing.assert_allclose(a.cases[3].YQ_flange, b.cases[3].YQ_flange.T, rtol=0, atol=TOL)
+    np.testing.assert_array_equal(a.cases[3].YQ_flange, b.cases[3].YQ_flange.T)
 
 
 def test_a_flange_angle_study_on_a_profile_pair_takes_every_angle_given():
