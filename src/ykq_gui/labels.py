@@ -42,6 +42,8 @@ LABELS = {
     "coupling.compression_mm": "C_T",
     "coupling.force_kN": "F_TLC",
     "coupling.bg_m": "BG",
+    "coupling.tightening_mm": "Screw tightening t",
+    "coupling.train_force_kN": "Train force Z",
     "limits.flange_angle_deg": "Flange angle \u03b3",
     "limits.flange_friction": "Flange friction \u03bc",
     "limits.yq_limit": "Y/Q limit",

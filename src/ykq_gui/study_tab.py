@@ -242,7 +242,7 @@ class StudyTab(QWidget):
         self.map_problems: list = []
         self._running_case = None
         self._stale = False
-        self._spec_key: str | None = RADIUS_KEY  # the input whose unit and range start and stop show
+        self._spec_key: str | None = None  # the input whose unit and range start and stop show
         self.runner = StepRunner(self)
         self.runner.progress.connect(self._progress)
         self.runner.finished.connect(self._done)
@@ -395,6 +395,19 @@ class StudyTab(QWidget):
                 w.setToolTip(tip)
                 w.style().unpolish(w)
                 w.style().polish(w)
+        if self.result is not None and case == self.result.study.case:
+            # back to the case of the result shown (an undo): it is current again
+            if self.runner.busy:
+                self.runner.stop()
+                self._running_case = None
+                self._delay.stop()
+                self.progress.hide()
+                self.cancel_button.hide()
+            self._again.stop()
+            self._stale = False
+            self.status.setStyleSheet("")
+            self.status.setText(self._summary())
+            return
         shown_case = self._running_case if self.runner.busy else (self.result.study.case if self.result else None)
         if case != shown_case:
             self._stale = True
@@ -512,7 +525,7 @@ class StudyTab(QWidget):
         reason = inert_reason(r.study.case, r.study.axes[0].key)
         if reason:
             lines.append(f"{r.study.axes[0].key} has no effect on this case: {reason}.")
-        if any(np.any(~c.all_admissible) for c in r.cases):
+        if any(np.any(~c.all_admissible & np.isfinite(c.YQ_flange)) for c in r.cases):  # hollow markers drawn
             lines.append("Hollow markers: a study point with a speed that has no single admissible contact state "
                          "(not assessable there; the worst value is over the other speeds).")
         if self.map_problems:
@@ -569,7 +582,9 @@ class StudyTab(QWidget):
             colour = LIMIT_COLOURS[limit_name]
             lv = getattr(r, attr)
             lp.plot(x, lv, pen=pg.mkPen(colour, width=1.5, style=Qt.DashLine))
-            text = pg.TextItem(f"{limit_name} {lv[0]:.{decimals}f}{limit_unit}", color=colour, anchor=(0, 1))
+            lo_text, hi_text = f"{float(np.min(lv)):.{decimals}f}", f"{float(np.max(lv)):.{decimals}f}"
+            value_text = lo_text if lo_text == hi_text else f"{lo_text} \u2026 {hi_text}"  # follows the input
+            text = pg.TextItem(f"{limit_name} {value_text}{limit_unit}", color=colour, anchor=(0, 1))
             text.setPos(float(np.min(x)), float(lv[0]))
             lp.addItem(text)
             top = max(top, float(np.max(lv)))
@@ -581,7 +596,7 @@ class StudyTab(QWidget):
                 continue
             colour, _ = curve_style(cr.number)
             lp.plot([cr.value], [cr.limit], pen=None, symbol="x", symbolSize=14, symbolPen=pg.mkPen("k", width=2.5))
-            right = (cr.value - float(np.min(x))) > 0.6 * span
+            right = (cr.value - float(np.min(x))) > 0.5 * span  # the label runs towards the middle
             # under the limit line (its name is above it, on the left), one row per crossing, on a
             # white ground: "(4) exceeds 0.8 above R = 313 m" (the whole text is listed below the plot)
             row = below_line.get(cr.limit_name, 0)

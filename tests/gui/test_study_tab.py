@@ -332,3 +332,39 @@ def test_no_enabled_coupling_case_is_a_refusal_not_a_crash(window, qtbot):
         window.doc.push(case, "none enabled")
     assert tab.status.text().startswith("Study refused: coupling: no coupling case is enabled")
     assert len(tab.result.cases) == 4  # the previous result
+
+
+def test_undo_back_to_the_shown_case_makes_the_result_current_again(window, qtbot):
+    tab = _study(window, qtbot)
+    summary = tab.status.text()
+    with qtbot.waitSignal(tab.finished, timeout=30000):
+        _type(qtbot, widget(window, "study.start"), "50")
+    assert tab.status.text().startswith("Study refused")
+    window.doc.undo_stack.undo()
+    assert tab.status.text() == summary and not tab.status.styleSheet() and not tab._stale
+    # a long study cancelled, then undone: the shown result is the case's again
+    tab.live.setChecked(False)
+    window.doc.push(window.doc.case.set("study.key", "wagon.pitch_m").set("study.start", 4.0)
+                    .set("study.stop", 10.0).set("study.count", 5000), "long study")
+    tab.run()
+    with qtbot.waitSignal(tab.finished, timeout=5000):
+        tab.cancel_button.click()
+    assert tab.status.text().startswith("Study cancelled")
+    window.doc.undo_stack.undo()
+    assert tab.status.text() == summary and not tab.busy
+    # and undone while it runs: the run for the other case stops
+    window.doc.undo_stack.redo()
+    tab.run()
+    assert tab.busy
+    window.doc.undo_stack.undo()
+    assert not tab.busy and tab.status.text() == summary
+
+
+def test_a_varying_limit_is_labelled_with_its_range(window, qtbot):
+    window.doc.push(window.doc.case.set("study.key", "wagon.wheel_load_t").set("study.start", 1.0)
+                    .set("study.stop", 1.6).set("study.count", 4), "wheel load study")
+    tab = _study(window, qtbot)
+    tab.quantity.setCurrentIndex(tab.quantity.findData("SumY_abs_kN"))
+    labels = [i.toPlainText() for i in tab.line_plot.getPlotItem().items if hasattr(i, "toPlainText")]
+    assert "Prud'homme 14.17 \u2026 17.57 kN" in labels
+    assert "exceeds its limit (14.17 kN \u2026 17.57 kN) (Prud'homme)" in tab.status.text()
