@@ -555,3 +555,14 @@ def test_limit_lines_for_points_without_a_value_and_limits_that_vary():
     assert limit_lines(same)[-1] == "no limit is exceeded at R = 340 m"
     r, _ = heat_map_axes(same.study)
     assert (r[0], r[-1]) == (100.0, 350.0)
+
+
+def test_the_radius_speed_map_in_chunks_is_sweep_grid_in_one_call():
+    # 60 radii x 2000 speeds x 4 cases: chunks of 12 radii (CHUNK_POINTS / 8000), free positions
+    case = (ykq_engine.paper_case().set("method.variant", "consistent").set("track.wind_direction", "worst")
+            .set("wagon.pitch_m", 6.0).set("track.cant_deficiency_mm", 130.0))
+    radii, speeds = np.linspace(100.0, 350.0, 60), np.linspace(0.0, 60.0, 2000)
+    m, g = radius_speed_map(case, radii, speeds), ykq_engine.sweep_grid(case, radii, speeds)
+    assert np.sum(g.position == equilibrium.FREE) > 100
+    for name in ("Y1_kN", "YQ_flange", "position", "configuration", "state_admissible", "admissible"):
+        np.testing.assert_array_equal(getattr(m, name), getattr(g, name), err_msg=name)
