@@ -377,7 +377,9 @@ class Crossing:
     value: float  # the swept input at the crossing
     exceeds_below: bool  # the limit is exceeded for inputs below ``value`` (else above)
     text: str  # "(4) ...: Y/Q flange exceeds 0.8 (Y/Q limit) above R = 313 m"
-    phrase: str = ""  # the words after the limit's name: "exceeds 0.8 above R = 313 m"
+    #: the short form for a label on the plot: "exceeds 0.8 above R = 313 m", "exceeds 0.8 below
+    #: 1.54 t" (an input other than the radius is named by the plot's x axis)
+    phrase: str = ""
 
 
 @dataclass(frozen=True)
@@ -676,10 +678,13 @@ def crossings(result: StudyResult) -> list[Crossing]:
                 below = ga > 0  # exceeded at the smaller input (x ascending or not: a comes first)
                 if x[b] < x[a]:
                     below = not below
-                where = f"{'below' if below else 'above'} {axis.symbol} = {_round(xc)}{_unit_text(axis)}"
+                side = "below" if below else "above"
+                where = f"{side} {axis.symbol} = {_round(xc)}{_unit_text(axis)}"
                 lim_text = _limit_text(name, lc)
                 text = f"({c.number}) {c.label}: {quantity} exceeds {lim_text} ({name}) {where}"
-                out.append(Crossing(c.number, c.label, name, lc, xc, below, text, f"exceeds {lim_text} {where}"))
+                # the short form beside the plot's x axis: the input named only when it is R
+                short = where if axis.key == RADIUS_KEY else f"{side} {_round(xc)}{_unit_text(axis)}"
+                out.append(Crossing(c.number, c.label, name, lc, xc, below, text, f"exceeds {lim_text} {short}"))
     return out
 
 

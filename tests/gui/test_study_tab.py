@@ -367,4 +367,5 @@ def test_a_varying_limit_is_labelled_with_its_range(window, qtbot):
     tab.quantity.setCurrentIndex(tab.quantity.findData("SumY_abs_kN"))
     labels = [i.toPlainText() for i in tab.line_plot.getPlotItem().items if hasattr(i, "toPlainText")]
     assert "Prud'homme 14.17 \u2026 17.57 kN" in labels
+    assert "(1) exceeds 14.38 kN below 1.04 t" in labels  # the x axis names the input
     assert "exceeds its limit (14.17 kN \u2026 17.57 kN) (Prud'homme)" in tab.status.text()
