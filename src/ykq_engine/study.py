@@ -46,6 +46,7 @@ import numpy as np
 from . import assessment, columns, coupling, equilibrium, track
 from .case import (
     FIELDS,
+    PROFILE_SETUP_KEYS,
     RADIUS_MAX_WITH_EXPLICIT_S_M,
     Case,
     CaseError,
@@ -53,6 +54,7 @@ from .case import (
     parse_coupling_key,
     range_text,
     spec_key,
+    uses_coupling_geometry,
 )
 from .derived import VMAX_MATCH_KMH, Derived, curve
 from .profile_pair import is_pair
@@ -275,7 +277,6 @@ def inert_reason(case: Case, key: str) -> str | None:
     """Why sweeping ``key`` cannot change any result of ``case`` (None: it may): an input the
     case's model does not use. The Study tab marks such inputs; tests/test_study.py checks each
     rule by sweeping the input."""
-    from .case import PROFILE_SETUP_KEYS, uses_coupling_geometry
     pair = is_pair(case.contact.profile)
     if key.startswith("coupling_geometry.") and not uses_coupling_geometry(case):
         return "no enabled coupling case takes its forces from the coupling geometry"

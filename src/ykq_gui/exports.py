@@ -128,23 +128,8 @@ class Exports:
         if not self.result_is_current():
             QMessageBox.warning(w, "Export Excel", "The case has problems; correct them before exporting.")
             return False
-        if path is None:
-            start = (w.doc.path.with_suffix(".xlsx") if w.doc.path
-                     else Path(w.files.last_dir()) / "ykq-results.xlsx")
-            path, _ = QFileDialog.getSaveFileName(w, "Export Excel workbook", str(start),
-                                                  "Excel workbook (*.xlsx)")
-            if not path:
-                return False
-            if not Path(path).suffix:
-                path += ".xlsx"
-        try:
-            from ykq_engine import report
-            out = report.write_workbook(w.result, path, case_file=w.doc.path)
-        except (OSError, ImportError, ValueError) as exc:
-            QMessageBox.critical(w, "Export Excel", str(exc))
-            return False
-        w.statusBar().showMessage(f"Exported {out}", 5000)
-        return True
+        start = w.doc.path.with_suffix(".xlsx") if w.doc.path else Path(w.files.last_dir()) / "ykq-results.xlsx"
+        return self._workbook("Export Excel", "Export Excel workbook", start, path, "write_workbook", w.result)
 
     def export_study(self, path=None) -> bool:
         """The Study tab's result as a workbook (``report.write_study_workbook``); refused while
@@ -156,19 +141,27 @@ class Exports:
             QMessageBox.warning(w, "Export study", "The Study tab has no result of this case: run the study "
                                 "(Study tab, Run) and export when it has finished.")
             return False
+        start = (w.doc.path.with_name(w.doc.path.stem + "-study.xlsx") if w.doc.path
+                 else Path(w.files.last_dir()) / "ykq-study.xlsx")
+        return self._workbook("Export study", "Export study workbook", start, path, "write_study_workbook",
+                              tab.result)
+
+    def _workbook(self, title: str, dialog_title: str, start: Path, path, writer: str, result) -> bool:
+        """Ask for the file (unless ``path`` is given; .xlsx added when no suffix is typed), write
+        ``result`` with ``report.<writer>`` (the engine's atomic writer) and say so, or show why
+        it failed."""
+        w = self.win
         if path is None:
-            start = (w.doc.path.with_name(w.doc.path.stem + "-study.xlsx") if w.doc.path
-                     else Path(w.files.last_dir()) / "ykq-study.xlsx")
-            path, _ = QFileDialog.getSaveFileName(w, "Export study workbook", str(start), "Excel workbook (*.xlsx)")
+            path, _ = QFileDialog.getSaveFileName(w, dialog_title, str(start), "Excel workbook (*.xlsx)")
             if not path:
                 return False
             if not Path(path).suffix:
                 path += ".xlsx"
         try:
             from ykq_engine import report
-            out = report.write_study_workbook(tab.result, path, case_file=w.doc.path)
+            out = getattr(report, writer)(result, path, case_file=w.doc.path)
         except (OSError, ImportError, ValueError) as exc:
-            QMessageBox.critical(w, "Export study", str(exc))
+            QMessageBox.critical(w, title, str(exc))
             return False
         w.statusBar().showMessage(f"Exported {out}", 5000)
         return True

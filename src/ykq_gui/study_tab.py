@@ -216,6 +216,21 @@ class RangeSpin(FieldSpin):
         self.setObjectName(name)
 
 
+def _column(caption: str, choice: QComboBox, plot: QWidget, *below: QWidget) -> QWidget:
+    """A plot with its choice above it ("Heat map of [case]") and ``below`` under it."""
+    column = QWidget()
+    bar = QHBoxLayout()
+    bar.addWidget(QLabel(caption))
+    bar.addWidget(choice, 1)
+    lay = QVBoxLayout(column)
+    lay.setContentsMargins(0, 0, 0, 0)
+    lay.addLayout(bar)
+    lay.addWidget(plot, 1)
+    for w in below:
+        lay.addWidget(w)
+    return column
+
+
 def key_text(key: str) -> str:
     """A swept input as the combo box lists it: "Curve radius R  (track.radius_m)"."""
     ck = parse_coupling_key(key)
@@ -326,26 +341,9 @@ class StudyTab(QWidget):
         self.readout = QLabel(MAP_NOTE, objectName="study.readout")
         self.readout.setToolTip("The heat map's value under the cursor")
         self.map_plot.scene().sigMouseMoved.connect(self._hover)
-        map_bar = QHBoxLayout()
-        map_bar.addWidget(QLabel("Heat map of"))
-        map_bar.addWidget(self.map_case, 1)
-        right = QWidget()
-        rl = QVBoxLayout(right)
-        rl.setContentsMargins(0, 0, 0, 0)
-        rl.addLayout(map_bar)
-        rl.addWidget(self.map_plot, 1)
-        rl.addWidget(self.readout)
-        line_bar = QHBoxLayout()
-        line_bar.addWidget(QLabel("Line plot of"))
-        line_bar.addWidget(self.quantity, 1)
-        left = QWidget()
-        ll = QVBoxLayout(left)
-        ll.setContentsMargins(0, 0, 0, 0)
-        ll.addLayout(line_bar)
-        ll.addWidget(self.line_plot, 1)
         split = QSplitter(Qt.Horizontal)
-        split.addWidget(left)
-        split.addWidget(right)
+        split.addWidget(_column("Line plot of", self.quantity, self.line_plot))
+        split.addWidget(_column("Heat map of", self.map_case, self.map_plot, self.readout))
         split.setSizes([600, 600])
         split.setChildrenCollapsible(False)
         layout = QVBoxLayout(self)
@@ -388,25 +386,13 @@ class StudyTab(QWidget):
             self.count.blockSignals(False)
         problems = settings_problems(case)
         for w in (self.key, self.start, self.stop, self.count):
-            bad = [m for k, _v, m in problems if k == w.objectName()]
-            tip = w.toolTip().split("<br><b>problem:")[0] + (f"<br><b>problem:</b> {bad[0]}" if bad else "")
-            if bool(w.property("invalid")) != bool(bad) or w.toolTip() != tip:
-                w.setProperty("invalid", bool(bad))
-                w.setToolTip(tip)
-                w.style().unpolish(w)
-                w.style().polish(w)
+            self._mark(w, next((m for k, _v, m in problems if k == w.objectName()), None))
         if self.result is not None and case == self.result.study.case:
             # back to the case of the result shown (an undo): it is current again
-            if self.runner.busy:
-                self.runner.stop()
-                self._running_case = None
-                self._delay.stop()
-                self.progress.hide()
-                self.cancel_button.hide()
+            self._stop_running()
             self._again.stop()
             self._stale = False
-            self.status.setStyleSheet("")
-            self.status.setText(self._summary())
+            self._show_status(self._summary())
             return
         shown_case = self._running_case if self.runner.busy else (self.result.study.case if self.result else None)
         if case != shown_case:
@@ -414,8 +400,29 @@ class StudyTab(QWidget):
             if self.live.isChecked() and self.isVisible():
                 self._run_soon()
             elif self.result is not None and not self.runner.busy:
-                self.status.setStyleSheet("")
-                self.status.setText(self._summary())
+                self._show_status(self._summary())
+
+    @staticmethod
+    def _mark(w, problem: str | None) -> None:
+        """Mark a settings field invalid with ``problem`` in its tooltip, or clear the mark."""
+        tip = w.toolTip().split("<br><b>problem:")[0] + (f"<br><b>problem:</b> {problem}" if problem else "")
+        if bool(w.property("invalid")) != bool(problem) or w.toolTip() != tip:
+            w.setProperty("invalid", bool(problem))
+            w.setToolTip(tip)
+            w.style().unpolish(w)
+            w.style().polish(w)
+
+    def _show_status(self, text: str, error: bool = False) -> None:
+        self.status.setStyleSheet("color: #b71c1c;" if error else "")
+        self.status.setText(text)
+
+    def _stop_running(self) -> None:
+        """Drop a running study (no ``finished``) and hide its progress."""
+        self.runner.stop()
+        self._running_case = None
+        self._delay.stop()
+        self.progress.hide()
+        self.cancel_button.hide()
 
     @staticmethod
     def _tip(key: str, name: str) -> str:
@@ -448,11 +455,7 @@ class StudyTab(QWidget):
             return
         problems = settings_problems(self.case)
         if problems:
-            self.runner.stop()  # a running study of older settings must not overwrite the refusal
-            self._running_case = None
-            self._delay.stop()
-            self.progress.hide()
-            self.cancel_button.hide()
+            self._stop_running()  # a running study of older settings must not overwrite the refusal
             self._refused(problems)
             self.finished.emit()
             return
@@ -468,8 +471,7 @@ class StudyTab(QWidget):
     def shutdown(self) -> None:
         """The window closes: drop a running study without a word."""
         self._again.stop()
-        self._delay.stop()
-        self.runner.stop()
+        self._stop_running()
 
     def _show_progress(self) -> None:
         if self.busy:
@@ -482,24 +484,20 @@ class StudyTab(QWidget):
         self.progress.setValue(done)
 
     def _done(self, value, error) -> None:
-        self._delay.stop()
-        self.progress.hide()
-        self.cancel_button.hide()
-        case, self._running_case = self._running_case, None
+        case = self._running_case
+        self._stop_running()  # the runner has ended: this hides the progress
         if value is not None:
             self.result, self.map, self.map_problems = value
             self._stale = case != self.case
             self._draw()
-            self.status.setStyleSheet("")
-            self.status.setText(self._summary())
+            self._show_status(self._summary())
             if self._stale and self.live.isChecked() and self.isVisible():
                 self._run_soon()
         elif isinstance(error, list):
             self._refused(error)
         else:
             self._stale = True
-            self.status.setStyleSheet("")
-            self.status.setText(f"Study {error}" + ("; the previous result is kept." if self.result else "."))
+            self._show_status(f"Study {error}" + ("; the previous result is kept." if self.result else "."))
         self.finished.emit()
 
     def _refused(self, problems) -> None:
@@ -507,13 +505,9 @@ class StudyTab(QWidget):
         for w, end in ((self.start, "start"), (self.stop, "stop")):
             bad = [m for k, _v, m in problems if k == w.objectName() or (k == key and str(m).startswith(end))]
             if bad:
-                w.setProperty("invalid", True)
-                w.setToolTip(w.toolTip().split("<br><b>problem:")[0] + f"<br><b>problem:</b> {bad[0]}")
-                w.style().unpolish(w)
-                w.style().polish(w)
-        self.status.setText("Study refused: " + "; ".join(format_problem(*p) for p in problems)
-                            + ("; the previous result is kept." if self.result is not None else "."))
-        self.status.setStyleSheet("color: #b71c1c;")
+                self._mark(w, bad[0])
+        self._show_status("Study refused: " + "; ".join(format_problem(*p) for p in problems)
+                          + ("; the previous result is kept." if self.result is not None else "."), error=True)
 
     # --- drawing ------------------------------------------------------------------------
     def _summary(self) -> str:
