@@ -1,4 +1,4 @@
-"""Benchmark of the rigid wheel/rail contact geometry (ykq_engine.wheelrail): prints the median
+"""Benchmark of the rigid wheel/rail contact geometry (ykq_engine.profiles.contact_geometry): prints the median
 time of solving 1 000 lateral displacements of a wheelset (both wheels, roll solved) for
 * the Manchester Contact Benchmark pair S1002 / UIC60 1:40 (399 and 495 points), y = -10..10 mm;
 * the same pair over y = -15..15 mm (into the flange contact of either wheel);
@@ -21,7 +21,7 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 from _timing import median_time, one_core  # noqa: E402
 
-from ykq_engine import profile_files, wheelrail  # noqa: E402
+from ykq_engine.profiles import contact_geometry, files  # noqa: E402
 
 DATA = Path(__file__).parents[1] / "tests" / "data" / "profiles"
 
@@ -33,22 +33,22 @@ def main():
     ap.add_argument("--repeat", type=int, default=20)
     args = ap.parse_args()
     one_core()
-    wheel = profile_files.read_profile(DATA / "MBench_S1002_v3.prw")
-    rail = profile_files.read_profile(DATA / "MBench_UIC60_v3.prr")
-    worn = profile_files.read_profile(DATA / "Car7216_0001r.whl")
-    setup = wheelrail.ContactSetup(rail_inclination="inclined")
-    pair = wheelrail.prepare(wheel, rail, setup)
-    pair_worn = wheelrail.prepare(worn, rail, setup)
+    wheel = files.read_profile(DATA / "MBench_S1002_v3.prw")
+    rail = files.read_profile(DATA / "MBench_UIC60_v3.prr")
+    worn = files.read_profile(DATA / "Car7216_0001r.whl")
+    setup = contact_geometry.ContactSetup(rail_inclination="inclined")
+    pair = contact_geometry.prepare(wheel, rail, setup)
+    pair_worn = contact_geometry.prepare(worn, rail, setup)
     cases = [
         ("S1002 / UIC60 1:40, 1000 y in -10..10 mm", pair, np.linspace(-10.0, 10.0, 1000)),
         ("S1002 / UIC60 1:40, 1000 y in -15..15 mm", pair, np.linspace(-15.0, 15.0, 1000)),
         ("Car7216 (measured) / UIC60, 1000 y in -10..10 mm", pair_worn, np.linspace(-10.0, 10.0, 1000)),
     ]
     print(f"prepare a pair (S1002 / UIC60): "
-          f"{1e3 * median_time(lambda: wheelrail.prepare(wheel, rail, setup), args.repeat):7.1f} ms")
+          f"{1e3 * median_time(lambda: contact_geometry.prepare(wheel, rail, setup), args.repeat):7.1f} ms")
     for label, p, y in cases:
-        t = median_time(lambda p=p, y=y: wheelrail.solve(p, y), args.repeat)
-        ok = wheelrail.solve(p, y).valid.mean()
+        t = median_time(lambda p=p, y=y: contact_geometry.solve(p, y), args.repeat)
+        ok = contact_geometry.solve(p, y).valid.mean()
         print(f"{label}: {1e3 * t:7.1f} ms  ({100 * ok:.0f} % of the displacements valid)")
 
 

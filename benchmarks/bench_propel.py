@@ -1,4 +1,4 @@
-"""Benchmark of propelling through an S-curve (ykq_engine.s_curve): prints the median time of
+"""Benchmark of propelling through an S-curve (ykq_engine.propelling.s_curve): prints the median time of
 the map of the paper's wagon over 100 stations x 50 compressive forces on each layout (R = 150 m
 both ways, no intermediate straight and 6 m; both curves where the wagon straddles them, the
 paper case's wind), and of the whole ``propel`` answer (both maps, Z_max by k-section, the
@@ -21,7 +21,7 @@ import numpy as np  # noqa: E402
 from _timing import median_time, one_core  # noqa: E402
 
 import ykq_engine  # noqa: E402
-from ykq_engine import s_curve, s_curve_radius  # noqa: E402
+from ykq_engine.propelling import s_curve, smallest_radius  # noqa: E402
 
 EXAMPLE = Path(__file__).parents[1] / "examples" / "paper_ks_r150.toml"
 
@@ -42,7 +42,7 @@ def main():
     t = median_time(lambda: s_curve.propel(case, 100, 50), args.repeat)
     print(f"propel (both layouts: maps, Z_max, the stations at Z_max): {t:.3f} s")
     for z in (100.0, 150.0):
-        t = median_time(lambda z=z: s_curve_radius.radius_for_force(case, z), args.repeat)
+        t = median_time(lambda z=z: smallest_radius.radius_for_force(case, z), args.repeat)
         print(f"radius scan for Z = {z:g} kN (126 radii x 101 stations x 3 forces x 2 layouts, the edge refined): "
               f"{t:.3f} s")
 

@@ -1,4 +1,4 @@
-"""Benchmark of studies (ykq_engine.study, docs/study.md): prints the median time of
+"""Benchmark of studies (ykq_engine.studies.study, docs/study.md): prints the median time of
 * the radius x speed map for the heat map: 200 radii 100-350 m x 200 speeds 0-85 km/h, the
   paper case's four coupling cases (sweep_grid), goal well under 1 s;
 * a 10^6-point study: radii 100-350 m, each over its own speed grid up to V_max(R) in steps
@@ -27,9 +27,9 @@ from _timing import median_time, one_core  # noqa: E402
 
 import ykq_engine  # noqa: E402
 from ykq_engine.derived import curve  # noqa: E402
-from ykq_engine.study import Axis, Study  # noqa: E402
-from ykq_engine.study_map import radius_speed_map  # noqa: E402
-from ykq_engine.study_run import run_study  # noqa: E402
+from ykq_engine.studies.maps import radius_speed_map  # noqa: E402
+from ykq_engine.studies.run import run_study  # noqa: E402
+from ykq_engine.studies.study import Axis, Study  # noqa: E402
 
 
 def main():

@@ -164,7 +164,7 @@ def test_empty_and_loaded_are_both_assessed_and_the_governing_one_named():
     # the heavier wagon: a larger Prud'homme limit (Q0 in it)
     prud = {pts.derived.load_state: limits.limit_values(case, pts.derived)[2] for pts in r.assessment_results}
     assert prud["loaded"] - prud["empty"] == pytest.approx(0.85 * 2 / 3 * 20 * 9.81 / 4, rel=1e-12)
-    from ykq_engine.cli_sweep import csv_text
+    from ykq_engine.cli.sweep import csv_text
     rows = csv_text(r).splitlines()
     assert len(rows) == 1 + 2 * 4 * r.speed_kmh.size and rows[-1].endswith(",loaded")
 
@@ -186,8 +186,8 @@ def test_the_verdict_names_the_flange_angle_in_use():
 
 
 def test_a_study_of_a_case_with_a_payload_says_it_is_of_the_empty_wagon():
-    from ykq_engine.study import Axis, Study, limit_lines
-    from ykq_engine.study_run import run_study
+    from ykq_engine.studies.run import run_study
+    from ykq_engine.studies.study import Axis, Study, limit_lines
     case = ykq_engine.paper_case().set("wagon.payload_t", 20.0)
     lines = limit_lines(run_study(Study(case, (Axis("track.radius_m", 150.0, 200.0, 2),))))
     assert lines[-1] == ("the study is of the empty wagon; the loaded wagon (payload 20 t) is assessed by the "

@@ -1,4 +1,4 @@
-"""ykq_engine.atomic: every OSError of an output path is a WriteError naming the path (one
+"""ykq_engine.io.atomic: every OSError of an output path is a WriteError naming the path (one
 line), and read_regular reads regular files only, never waiting on a pipe or a device."""
 
 import errno
@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from ykq_engine import atomic
-from ykq_engine.atomic import ReadError, WriteError, check_target, read_regular, resolve_target, write_atomic
+from ykq_engine.io import atomic
+from ykq_engine.io.atomic import ReadError, WriteError, check_target, read_regular, resolve_target, write_atomic
 
 
 def test_a_file_name_too_long_is_a_write_error_naming_it(tmp_path):

@@ -5,8 +5,8 @@ tests/gui/test_files.py with the logic it checks.)"""
 import pytest
 
 import ykq_engine
-from ykq_engine import coupling
 from ykq_engine.case import FIELDS, parse_coupling_key, spec_key
+from ykq_engine.coupling import loads as coupling
 
 
 def test_preset_keeps_a_users_label_and_the_on_off_state():

@@ -183,7 +183,7 @@ def test_any_dict_gives_a_case_or_a_case_error(data):
 def test_files_carry_their_format_version(tmp_path):
     """Saved files say format_version = 2; a file without it is version 1 (ykq 0.1) and reads as
     before; a later version is refused, saying so, and a bad value names the key and the range."""
-    from ykq_engine.casefile import FORMAT_VERSION
+    from ykq_engine.io.casefile import FORMAT_VERSION
     assert FORMAT_VERSION == 2
     path = ykq_engine.save_case(ykq_engine.paper_case(), tmp_path / "c.toml")
     assert path.read_text().splitlines()[0] == "format_version = 2"

@@ -1,4 +1,4 @@
-"""ykq_engine.casefile: only regular files are read as case files (a device, a named pipe, a
+"""ykq_engine.io.casefile: only regular files are read as case files (a device, a named pipe, a
 socket or a folder is refused by name at once), the size is capped before parsing, and a case
 name or coupling case label must be a single line."""
 
@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 import ykq_engine
-from ykq_engine.casefile import MAX_CASE_FILE_BYTES, loads_case
+from ykq_engine.io.casefile import MAX_CASE_FILE_BYTES, loads_case
 
 EXAMPLE = Path(__file__).parents[1] / "examples" / "paper_ks_r150.toml"
 

@@ -75,7 +75,7 @@ def test_bad_input_exit_2_one_line_per_problem(tmp_path):
 
 
 def test_table_text_layout():
-    from ykq_engine.cli_sweep import table_text
+    from ykq_engine.cli.sweep import table_text
     text = table_text(ykq_engine.sweep(ykq_engine.paper_case()))
     first = next(ln for ln in text.splitlines() if ln.split()[:1] == ["2"])
     assert first.split() == ["2", "-4.647", "-1.043", "4.720", "39.624", "46.376", "0.102", "secant",
@@ -85,7 +85,7 @@ def test_table_text_layout():
 def test_sweep_prints_the_worst_flanging_wheel_quotient_beside_the_verdict():
     """The table's Y/Q(T4) = |Y1|/Q of case (1) peaks at 0.298 (V_max); the verdict judges the
     flanging wheel's Y/Q flange, 0.496 there: both named, never a bare 'Y/Q'."""
-    from ykq_engine.cli_sweep import table_text
+    from ykq_engine.cli.sweep import table_text
     lines = table_text(ykq_engine.sweep(ykq_engine.paper_case())).splitlines()
     vmax_row = next(ln for ln in lines if ln.split()[:1] == ["42.186"])
     assert vmax_row.split()[6] == "0.298"  # Y/Q(T4) of case (1)

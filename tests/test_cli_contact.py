@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 import ykq_engine
-from ykq_engine import profile_files as pf, wheelrail as wr
 from ykq_engine.cli import main
+from ykq_engine.profiles import contact_geometry as wr, files as pf
 
 ROOT = Path(__file__).parents[1]
 DATA = Path(__file__).parent / "data" / "profiles"
@@ -167,13 +167,13 @@ def test_a_case_file_naming_profile_files_runs_from_any_folder(tmp_path):
 
 @pytest.mark.parametrize("wheel", ["S1002", str(WHEEL)])
 def test_the_text_summary_is_the_case_geometrys(wheel, capsys):
-    """The CLI's summary (wheelrail.summary) and a case's pair (profile_pair.geometry) agree."""
+    """The CLI's summary (profiles.contact_geometry.summary) and a case's pair (profiles.pair.geometry) agree."""
     inclination = "1:40"
     assert main(["contact", wheel, "60E1", "--inclination", inclination]) == 0
     out = capsys.readouterr().out
-    case = ykq_engine.paper_case().set("contact.profile", ykq_engine.profile_pair.WheelRailPair(
-        ykq_engine.profile_pair.load_ref(wheel, "wheel"), ykq_engine.profile_pair.load_ref("60E1", "rail")))
-    g = ykq_engine.profile_pair.case_geometry(case)
+    case = ykq_engine.paper_case().set("contact.profile", ykq_engine.profiles.pair.WheelRailPair(
+        ykq_engine.profiles.pair.load_ref(wheel, "wheel"), ykq_engine.profiles.pair.load_ref("60E1", "rail")))
+    g = ykq_engine.profiles.pair.case_geometry(case)
     assert f"flange contact from y = {g.flange_contact_mm:.2f} mm" in out
     assert f"flange angle {g.flange_angle_deg:.2f} deg" in out
     assert f"{g.conicity_harmonic:.4f} (harmonic linearisation), {g.conicity_secant:.4f} (secant)" in out

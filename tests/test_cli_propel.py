@@ -71,7 +71,7 @@ def test_bad_propel_input_exits_2_naming_the_field(capsys, tmp_path):
 def test_a_file_without_propel_reads_and_writes_as_before(tmp_path):
     case = ykq_engine.load_case(EXAMPLE)
     assert case.propel == Propel()
-    assert "propel" not in ykq_engine.casefile.case_to_dict(case)
+    assert "propel" not in ykq_engine.io.casefile.case_to_dict(case)
     changed = replace(case, propel=Propel(radius_2_m=200.0, straight_2_m=10.0, speed_kmh=5.0))
     path = tmp_path / "p.toml"
     ykq_engine.save_case(changed, path)

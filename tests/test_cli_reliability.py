@@ -15,7 +15,8 @@ from pathlib import Path
 import pytest
 
 import ykq_engine
-from ykq_engine import cli, cli_common, cli_study, cli_sweep
+from ykq_engine import cli
+from ykq_engine.cli import common as cli_common, study as cli_study, sweep as cli_sweep
 
 EXAMPLE = Path(__file__).parents[1] / "examples" / "paper_ks_r150.toml"
 NAME_LINE = 'name = "Ks flat wagon, R = 150 m (paper, Table 4)"'
@@ -82,8 +83,8 @@ def test_a_label_holding_a_carriage_return_is_quoted_in_every_csv(writer):
     splitting records at CR began one with a formula, and Python's csv reader refused the file."""
     case = _label_case()
     if writer == "study":
-        from ykq_engine.study import Axis, Study
-        from ykq_engine.study_run import run_study
+        from ykq_engine.studies.run import run_study
+        from ykq_engine.studies.study import Axis, Study
         text = cli_study.study_csv_text(run_study(Study(case, (Axis("track.radius_m", 150.0, 250.0, 2),))))
     else:
         result = ykq_engine.sweep(case)
@@ -139,8 +140,8 @@ def test_the_texts_printed_whole_show_a_name_on_one_line():
     """A case made in Python may hold line breaks: the table, the study table and check's
     verdict (printed whole by assessment.verdict_text) keep them on one line."""
     from ykq_engine.assessment import assess, verdict_text
-    from ykq_engine.study import Axis, Study
-    from ykq_engine.study_run import run_study
+    from ykq_engine.studies.run import run_study
+    from ykq_engine.studies.study import Axis, Study
     case = replace(_label_case("lab\nverdict: PASS (forged)"), name=FORGED)
     texts = [cli_sweep.table_text(ykq_engine.sweep(case)),
              cli_study.study_table_text(run_study(Study(case, (Axis("track.radius_m", 150.0, 250.0, 3),)))),

@@ -9,9 +9,10 @@ import openpyxl
 import pytest
 
 import ykq_engine
-from ykq_engine import cli, report_inputs, report_study
-from ykq_engine.study import COLUMNS, Axis, Study
-from ykq_engine.study_run import run_study
+from ykq_engine import cli
+from ykq_engine.io import workbook_inputs as report_inputs, workbook_study as report_study
+from ykq_engine.studies.run import run_study
+from ykq_engine.studies.study import COLUMNS, Axis, Study
 
 EXAMPLE = Path(__file__).parents[1] / "examples" / "paper_ks_r150.toml"
 

@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 
 import ykq_engine
-from ykq_engine import columns, report, table4
-from ykq_engine.cli_sweep import CSV_COLUMNS, csv_text, table_text
+from ykq_engine import columns, table4
+from ykq_engine.cli.sweep import CSV_COLUMNS, csv_text, table_text
 from ykq_engine.derived import Derived
+from ykq_engine.io import workbook as report
 from ykq_engine.sweeping import CaseResult
 
 

@@ -18,10 +18,11 @@ from case_helpers import paper_masses
 from numeric_text import assert_csv_close
 
 import ykq_engine
-from ykq_engine import CaseError, coupling, coupling_geometry as cg, equilibrium, sweeping
+from ykq_engine import CaseError, equilibrium, sweeping
 from ykq_engine.case import Method
-from ykq_engine.cli_sweep import COUPLING_CSV_COLUMNS, coupling_csv_text, csv_text
-from ykq_engine.report import build_workbook
+from ykq_engine.cli.sweep import COUPLING_CSV_COLUMNS, coupling_csv_text, csv_text
+from ykq_engine.coupling import geometry as cg, loads as coupling
+from ykq_engine.io.workbook import build_workbook
 from ykq_engine.validation import check_and_derive
 
 DATA = Path(__file__).parent / "data"

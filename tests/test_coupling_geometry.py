@@ -1,4 +1,4 @@
-"""Coupling forces from the coupling geometry (ykq_engine.coupling_geometry, issue 9).
+"""Coupling forces from the coupling geometry (ykq_engine.coupling.geometry, issue 9).
 
 Hand values below are worked out in the comments from the formulas of
 docs/coupling-geometry.md, (CG1)-(CG13), for the paper's Ks wagon (L = 13.86 m, a = 9 m,
@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from ykq_engine import coupling_geometry as cg
+from ykq_engine.coupling import geometry as cg
 
 GEOM = cg.CouplingGeometry()
 SETTINGS = settings(max_examples=40, deadline=None)

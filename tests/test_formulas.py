@@ -14,8 +14,17 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 import ykq_engine
-from ykq_engine import contact, coupling, creep, forces, geometry, interpolation, track, units
-from ykq_engine.profile import Profile, load_profile_csv, wheel_delta_r_mm
+from ykq_engine import (
+    contact_mechanics as contact,
+    creep,
+    curving_geometry as geometry,
+    forces,
+    interpolation,
+    track,
+    units,
+)
+from ykq_engine.coupling import loads as coupling
+from ykq_engine.profiles.delta_r import Profile, load_profile_csv, wheel_delta_r_mm
 
 REL = 1e-12
 
@@ -545,7 +554,7 @@ def test_pchip_equals_scipys_monotone_cubic():
         xq = np.linspace(x[0], x[-1], 41)
         np.testing.assert_allclose(pchip(x, y, xq), PchipInterpolator(x, y)(xq), rtol=0, atol=1e-12 * np.abs(y).max())
     # the default buffer characteristic through the paper's points is monotone between them
-    from ykq_engine.coupling_geometry import default_buffer_characteristic
+    from ykq_engine.coupling.geometry import default_buffer_characteristic
     b = default_buffer_characteristic()
     f = b.force_at_kN(np.linspace(0.0, b.max_stroke_mm, 1001))
     assert np.all(np.diff(f) > 0) and abs(b.force_at_kN(48.0) - 140.0) < 1e-12

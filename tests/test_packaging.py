@@ -26,7 +26,7 @@ def test_runtime_dependencies_are_imported_by_the_app():
 
 
 def test_the_engine_and_the_gui_load_no_scipy():
-    code = ("import sys, ykq_engine, ykq_engine.report, ykq_gui.app, ykq_gui.selftest\n"
+    code = ("import sys, ykq_engine, ykq_engine.io.workbook, ykq_gui.app, ykq_gui.selftest\n"
             "ykq_engine.sweep(ykq_engine.paper_case())\n"
             "print(sorted(m for m in sys.modules if m.split('.')[0] in ('scipy', 'platformdirs')))")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,

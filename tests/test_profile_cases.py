@@ -16,8 +16,9 @@ import openpyxl
 import pytest
 
 import ykq_engine
-from ykq_engine import CaseError, assessment, derived, limits, profile_pair as pp, wheelrail as wr
+from ykq_engine import CaseError, assessment, derived, limits
 from ykq_engine.case import FIELDS
+from ykq_engine.profiles import contact_geometry as wr, pair as pp
 from ykq_engine.table4 import compare_table4
 
 ROOT = Path(__file__).parents[1]
@@ -135,7 +136,7 @@ def test_a_pair_the_geometry_cannot_use_is_named(tmp_path):
     assert [p[0] for p in err.value.problems] == ["contact.profile"]
     assert str(err.value).startswith("contact.profile = 'S1002 on 60E1': S1002 on 60E1: ")
     # a wheel profile that stops before the measuring plane: the wheel is named
-    s = ykq_engine.profile_files.bundled_profile("S1002")
+    s = ykq_engine.profiles.files.bundled_profile("S1002")
     short = tmp_path / "short.csv"
     points = "".join(f"{float(y)!r},{float(z)!r}\n" for y, z in zip(s.y_mm, s.z_mm, strict=True) if y <= 60.0)
     short.write_text("y_mm,z_mm\n" + points)
@@ -183,11 +184,11 @@ def test_a_table_case_keeps_its_file_layout():
 def test_keys_a_pair_leaves_out_are_named(tmp_path):
     f = tmp_path / "short.toml"
     f.write_text("[contact.profile]\nwheel = 'S1002'\nrail = '60E1'\ngauge_mm = 1435\n")
-    case, defaulted = ykq_engine.casefile.read_case(f)
+    case, defaulted = ykq_engine.io.casefile.read_case(f)
     assert [k for k in defaulted if k.startswith("contact.profile")] == [
         "contact.profile.rail_inclination", "contact.profile.flange_back_mm", "contact.profile.measuring_plane_mm",
         "contact.profile.gauge_height_mm"]
-    _, defaulted = ykq_engine.casefile.read_case(PAPER_EXAMPLE)
+    _, defaulted = ykq_engine.io.casefile.read_case(PAPER_EXAMPLE)
     assert defaulted == []
 
 
@@ -199,7 +200,7 @@ def test_case_keys_of_the_pair():
     ref = pp.load_ref(str(DATA / "MBench_UIC60_v3.prr"), "rail")
     changed = pair.set("contact.profile.rail", ref)
     assert changed.contact.profile.rail is ref and changed.contact.profile.wheel == pair.contact.profile.wheel
-    with pytest.raises(CaseError, match="contact.profile.rail: takes a profile_pair.ProfileRef of a wheel/rail pair"):
+    with pytest.raises(CaseError, match="contact.profile.rail: takes a profiles.pair.ProfileRef of a wheel/rail pair"):
         case.set("contact.profile.rail", ref)  # a table of points has no rail
     for key in ("contact.profile.gauge_mm", "contact.profile.flange_back_mm", "contact.profile.measuring_plane_mm",
                 "contact.profile.gauge_height_mm"):
@@ -215,7 +216,7 @@ def test_case_keys_of_the_pair():
         assert out_of_range(spec.minimum - 0.01) and out_of_range(spec.maximum + 0.01)
     assert pp.BUNDLED_BY_KIND == {"wheel": ("S1002",), "rail": ("60E1",)}
     for kind, names in pp.BUNDLED_BY_KIND.items():
-        assert all(ykq_engine.profile_files.bundled_profile(n).kind == kind for n in names)
+        assert all(ykq_engine.profiles.files.bundled_profile(n).kind == kind for n in names)
 
 
 # --------------------------------------------------------------------------- the equilibrium
@@ -367,7 +368,7 @@ def test_nadal_cross_check_takes_the_angle_in_use():
 # --------------------------------------------------------------------------- the workbook
 
 def test_the_inputs_sheet_lists_the_pair(tmp_path, example):
-    from ykq_engine.report import write_workbook
+    from ykq_engine.io.workbook import write_workbook
     result = ykq_engine.sweep(example)
     path = write_workbook(result, tmp_path / "pair.xlsx", case_file=EXAMPLE)
     ws = openpyxl.load_workbook(path)["Inputs"]

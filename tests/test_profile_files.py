@@ -1,4 +1,4 @@
-"""Profile file readers (ykq_engine.profile_files): every format into the ykq convention
+"""Profile file readers (ykq_engine.profiles.files): every format into the ykq convention
 (y towards the field side, z up, wheel y from the flange back), and clear errors.
 
 The profile files in tests/data/profiles are from the CONTACT package (github.com/eve70a/CONTACT,
@@ -10,7 +10,7 @@ import re
 import numpy as np
 import pytest
 
-from ykq_engine import profile_checks as pc, profile_files as pf
+from ykq_engine.profiles import checks as pc, files as pf
 
 D = pf.Path(__file__).parent / "data" / "profiles"
 

@@ -1,5 +1,5 @@
-"""Profile files that are wrong, damaged or hostile (ykq_engine.profile_files, and the bounds of
-wheelrail.prepare): refused at once, by name, with the file, the line and what is wrong, in
+"""Profile files that are wrong, damaged or hostile (ykq_engine.profiles.files, and the bounds of
+profiles.contact_geometry.prepare): refused at once, by name, with the file, the line and what is wrong, in
 bounded time and memory; the real files still read.
 
 The damaged files are made from those of tests/data/profiles (CONTACT package,
@@ -16,8 +16,8 @@ import tracemalloc
 import numpy as np
 import pytest
 
-from ykq_engine import profile_checks as pc, profile_files as pf, wheelrail as wr
-from ykq_engine.profile_files import ProfilePoints
+from ykq_engine.profiles import checks as pc, contact_geometry as wr, files as pf
+from ykq_engine.profiles.files import ProfilePoints
 
 D = pf.Path(__file__).parent / "data" / "profiles"
 PRW = (D / "MBench_S1002_v3.prw").read_text()

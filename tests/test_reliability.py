@@ -1,4 +1,4 @@
-"""Issue 14: write targets (atomic.py's rules), case files that are not cases (empty, BOM,
+"""Issue 14: write targets (io/atomic.py's rules), case files that are not cases (empty, BOM,
 nested too deeply) — no traceback, a message naming the file."""
 
 import os
@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 import ykq_engine
-from ykq_engine.atomic import WriteError, remove_stale_parts, write_atomic
-from ykq_engine.casefile import loads_case
+from ykq_engine.io.atomic import WriteError, remove_stale_parts, write_atomic
+from ykq_engine.io.casefile import loads_case
 
 EXAMPLE = Path(__file__).parents[1] / "examples" / "paper_ks_r150.toml"
 
@@ -85,7 +85,7 @@ def test_part_files_of_dead_writers_are_removed_on_the_next_write(tmp_path):
 def test_kill_9_during_a_save_leaves_the_old_file_and_the_next_save_cleans_up(tmp_path):
     target = tmp_path / "c.toml"
     target.write_text("old")
-    code = ("import sys, time; from ykq_engine.atomic import write_atomic\n"
+    code = ("import sys, time; from ykq_engine.io.atomic import write_atomic\n"
             "def slow(fh):\n    fh.write(b'half'); fh.flush(); print('writing', flush=True); time.sleep(60)\n"
             f"write_atomic({str(target)!r}, writer=slow)\n")
     proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
@@ -256,7 +256,7 @@ def test_closed_or_full_standard_output_is_one_line_and_exit_2():
 
 
 def test_ctrl_c_during_a_sweep_is_one_line_and_exit_130():
-    code = ("import sys, time\nimport ykq_engine.cli as cli, ykq_engine.cli_sweep as cli_sweep\n"
+    code = ("import sys, time\nimport ykq_engine.cli as cli, ykq_engine.cli.sweep as cli_sweep\n"
             "def slow(case):\n    print('sweeping', file=sys.stderr, flush=True); time.sleep(60)\n"
             f"cli_sweep.sweep = slow\nsys.exit(cli.main(['sweep', {str(EXAMPLE)!r}]))\n")
     proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -309,7 +309,7 @@ def test_user_text_cannot_drive_the_terminal_or_a_spreadsheet(tmp_path):
     rows = (tmp_path / "r.csv").read_text().splitlines()
     assert rows[1].startswith("1,'=cmd|' /C calc'!A0,")
     # a case made in Python may hold them: the terminal text shows them escaped
-    from ykq_engine.cli_sweep import table_text
+    from ykq_engine.cli.sweep import table_text
     text = table_text(ykq_engine.sweep(replace(ykq_engine.paper_case(), name="x\x1b]0;pwned\x07y")))
     assert "\x1b" not in text and "\x07" not in text
     assert text.splitlines()[0] == "x\\x1b]0;pwned\\x07y"

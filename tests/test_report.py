@@ -13,9 +13,9 @@ import pytest
 from openpyxl.utils import get_column_letter
 
 import ykq_engine
-from ykq_engine import report, report_inputs, report_study
-from ykq_engine.atomic import WriteError
-from ykq_engine.report import (
+from ykq_engine.io import workbook as report, workbook_inputs as report_inputs, workbook_study as report_study
+from ykq_engine.io.atomic import WriteError
+from ykq_engine.io.workbook import (
     BLOCK_COLUMNS,
     CASE_HEADER_ROW,
     COLUMN_HEADER_ROW,
@@ -30,7 +30,7 @@ from ykq_engine.report import (
     case_header,
     write_workbook,
 )
-from ykq_engine.workbook_cells import save_exact
+from ykq_engine.io.workbook_cells import save_exact
 
 NASTY_NAME = '=HYPERLINK("http://x","y")'
 NASTY_LABELS = ("+cmd", "@x", "-1")
@@ -387,11 +387,11 @@ def test_target_is_a_folder_raises_write_error(paper_result, tmp_path):
 def test_report_module_imports_no_qt():
     import subprocess
     import sys
-    code = ("import sys, ykq_engine.report; "
+    code = ("import sys, ykq_engine.io.workbook; "
             "bad = [m for m in sys.modules if m.startswith(('PySide', 'PyQt', 'shiboken'))]; "
             "sys.exit(1 if bad else 0)")
     assert subprocess.run([sys.executable, "-c", code]).returncode == 0
-    assert Path(report.__file__).name == "report.py"
+    assert Path(report.__file__).parts[-2:] == ("io", "workbook.py")
 
 
 def _texts(ws) -> list[str]:
@@ -463,8 +463,8 @@ def test_the_twisted_track_in_the_workbook(paper_book):
 def test_a_study_workbook_has_the_twisted_track_columns():
     # the paper case over the twist 2 .. 6 per mille: case (4)'s worst Y/Q on twisted track crosses
     # Nadal's 1.200 at its limiting twist 3.80 per mille (above 2, below 4 and 6: red there)
-    from ykq_engine.study import TWIST_COLUMNS, Axis, Study
-    from ykq_engine.study_run import run_study
+    from ykq_engine.studies.run import run_study
+    from ykq_engine.studies.study import TWIST_COLUMNS, Axis, Study
     study = run_study(Study(ykq_engine.paper_case().set("twist.enabled", True),
                             (Axis("twist.twist_per_mille", 2.0, 6.0, 3),)))
     ws = report_study.build_study_workbook(study)[report_study.STUDY_SHEET]

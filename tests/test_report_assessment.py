@@ -4,7 +4,7 @@ import pytest
 
 import ykq_engine
 from ykq_engine.assessment import assess
-from ykq_engine.report import (
+from ykq_engine.io.workbook import (
     ASSESSMENT_COLUMN_ROW,
     ASSESSMENT_FIRST_DATA_ROW,
     ASSESSMENT_SHEET,

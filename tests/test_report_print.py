@@ -15,11 +15,12 @@ from openpyxl.cell.cell import MergedCell
 from openpyxl.utils import get_column_letter
 
 import ykq_engine
-from ykq_engine import columns, report, report_inputs, report_study
-from ykq_engine.casefile import read_case
+from ykq_engine import columns
+from ykq_engine.io import workbook as report, workbook_inputs as report_inputs, workbook_study as report_study
+from ykq_engine.io.casefile import read_case
 from ykq_engine.limits import EN14363_RULE
-from ykq_engine.study import Axis, Study
-from ykq_engine.study_run import run_study
+from ykq_engine.studies.run import run_study
+from ykq_engine.studies.study import Axis, Study
 
 ROOT = Path(__file__).parents[1]
 CHARS_PER_WIDTH = 1.15

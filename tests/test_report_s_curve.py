@@ -1,5 +1,5 @@
-"""The workbook's S-curve sheet (``report_s_curve``): written where the case's [propel] differs
-from the defaults, its Z_max and stations the engine's (``s_curve.propel``), its chart, its print
+"""The workbook's S-curve sheet (``io.workbook_s_curve``): written where the case's [propel] differs
+from the defaults, its Z_max and stations the engine's (``propelling.s_curve.propel``), its chart, its print
 set-up and no text cut at a cell's edge (``test_report_print.clipped``)."""
 
 import numpy as np
@@ -7,7 +7,8 @@ import pytest
 from test_report_print import clipped
 
 import ykq_engine
-from ykq_engine import report, report_s_curve, s_curve
+from ykq_engine.io import workbook as report, workbook_s_curve as report_s_curve
+from ykq_engine.propelling import s_curve
 
 #: the paper's wagon with its own [propel]: the force to endure 400 kN (the default 500 kN)
 FORCE_MAX_KN = 400.0
@@ -108,8 +109,8 @@ def test_sweep_propel_writes_the_sheet_for_the_default_layouts(tmp_path, capsys)
     from openpyxl import load_workbook
 
     from ykq_engine import cli
-    from ykq_engine.casefile import read_case
-    example = report_s_curve.__file__.replace("src/ykq_engine/report_s_curve.py", "examples/paper_ks_r150.toml")
+    from ykq_engine.io.casefile import read_case
+    example = report_s_curve.__file__.replace("src/ykq_engine/io/workbook_s_curve.py", "examples/paper_ks_r150.toml")
     case, _ = read_case(example)
     assert not report_s_curve.wanted(case)  # the example has no [propel]
     out = tmp_path / "out.xlsx"

@@ -1,4 +1,4 @@
-"""Propelling through an S-curve (ykq_engine.s_curve; docs/method.md, "Propelling through an
+"""Propelling through an S-curve (ykq_engine.propelling.s_curve; docs/method.md, "Propelling through an
 S-curve"): the geometry, the end forces, the equilibrium along the layout and Z_max."""
 
 import math
@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 import ykq_engine
-from ykq_engine import coupling, s_curve as sc
 from ykq_engine.case import CouplingCase
+from ykq_engine.coupling import loads as coupling
+from ykq_engine.propelling import s_curve as sc
 
 PAPER = "examples/paper_ks_r150.toml"
 
@@ -36,7 +37,7 @@ def test_in_a_curve_the_end_angles_are_the_uniform_curves(paper):
     assert t.rear.angle_rad == pytest.approx([THETA_150, -THETA_150], abs=1e-7)
     assert np.max(np.abs([t.front.offset_mm, t.rear.offset_mm])) < 1e-9  # the ends meet
     assert t.front.angle_rad[0] == pytest.approx(0.5 * float(
-        ykq_engine.coupling_geometry.relative_yaw_rad(150.0, 13.86, 9.0)), abs=1e-12)
+        ykq_engine.coupling.geometry.relative_yaw_rad(150.0, 13.86, 9.0)), abs=1e-12)
 
 
 def test_lateral_components_are_z_times_the_end_angles(paper):

@@ -1,5 +1,5 @@
 """The smallest radius of the S-curve that holds a given compressive force
-(``s_curve_radius.radius_for_force``, ``ykq-engine propel CASE --radius-for Z``), on the paper's wagon."""
+(``propelling.smallest_radius.radius_for_force``, ``ykq-engine propel CASE --radius-for Z``), on the paper's wagon."""
 
 import csv
 import io
@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 import ykq_engine
-from ykq_engine import cli, s_curve, s_curve_radius
+from ykq_engine import cli
+from ykq_engine.propelling import s_curve, smallest_radius as s_curve_radius
 
 EXAMPLE = Path(__file__).parents[1] / "examples" / "paper_ks_r150.toml"
 
@@ -27,7 +28,7 @@ def scan_100(case):
 
 
 def z_max_kN(case, radius_m):
-    """The smaller Z_max of the two layouts with both curves of ``radius_m`` (s_curve.propel)."""
+    """The smaller Z_max of the two layouts with both curves of ``radius_m`` (propelling.s_curve.propel)."""
     c = replace(case, propel=replace(case.propel, radius_1_m=radius_m, radius_2_m=radius_m))
     return min(r.z_max_kN for r in s_curve.propel(c).results.values())
 

@@ -1,4 +1,4 @@
-"""ykq_engine.safe_text: the one CSV writer (RFC 4180 records), one-line terminal text, echoed
+"""ykq_engine.io.safe_text: the one CSV writer (RFC 4180 records), one-line terminal text, echoed
 values shortened, names and labels as single lines."""
 
 import csv
@@ -6,7 +6,7 @@ import io
 
 import pytest
 
-from ykq_engine.safe_text import (
+from ykq_engine.io.safe_text import (
     csv_cell,
     csv_chunks,
     csv_document,

@@ -1,4 +1,4 @@
-"""Studies (ykq_engine.study, docs/study.md): the worst values over the speeds against swept
+"""Studies (ykq_engine.studies.study, docs/study.md): the worst values over the speeds against swept
 inputs, checked against plain sweeps."""
 
 from pathlib import Path
@@ -10,7 +10,9 @@ from case_helpers import paper_masses
 import ykq_engine
 from ykq_engine import CaseError, equilibrium
 from ykq_engine.assessment import assess
-from ykq_engine.study import (
+from ykq_engine.studies.maps import case_admissible, heat_map_axes, radius_speed_map, radius_speed_map_steps
+from ykq_engine.studies.run import StudyCancelled, _speed_rows, run_study, study_steps
+from ykq_engine.studies.study import (
     Axis,
     Study,
     default_range,
@@ -21,8 +23,6 @@ from ykq_engine.study import (
     settings_study,
     study_problems,
 )
-from ykq_engine.study_map import case_admissible, heat_map_axes, radius_speed_map, radius_speed_map_steps
-from ykq_engine.study_run import StudyCancelled, _speed_rows, run_study, study_steps
 
 
 def _sweep_worst(case):

@@ -8,8 +8,8 @@ import pytest
 
 import ykq_engine
 from ykq_engine import cli, twist
-from ykq_engine.study import TWIST_COLUMNS, Axis, Study, inert_reason, study_columns
-from ykq_engine.study_run import run_study
+from ykq_engine.studies.run import run_study
+from ykq_engine.studies.study import TWIST_COLUMNS, Axis, Study, inert_reason, study_columns
 
 EXAMPLE = Path(__file__).parents[1] / "examples" / "paper_ks_r150.toml"
 KEY = "twist.twist_per_mille"

@@ -53,8 +53,8 @@ def test_a_60_m_siding_with_30_mm_over_widening_is_computed():
 
 
 def test_a_radius_study_from_50_m_with_the_over_widening_given():
-    from ykq_engine.study import Axis, Study, study_problems
-    from ykq_engine.study_run import run_study
+    from ykq_engine.studies.run import run_study
+    from ykq_engine.studies.study import Axis, Study, study_problems
     refused = study_problems(Study(at(150), (Axis("track.radius_m", 50.0, 150.0, 5),)))
     assert refused == [("track.radius_m", 50.0, "start: must be between 100 and 350 m")]
     case = at(150, 30.0)

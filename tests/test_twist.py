@@ -10,10 +10,11 @@ import numpy as np
 import pytest
 
 import ykq_engine
-from ykq_engine import casefile, sweeping, twist
+from ykq_engine import sweeping, twist
 from ykq_engine.assessment import TWIST_UNLOADING, TWIST_YQ, verdict_text
 from ykq_engine.case import CaseError
 from ykq_engine.derived import masses
+from ykq_engine.io import casefile
 
 TWIST_ARRAYS = {"Q_e1_twist_kN", "dQ_Q0_twist", "YQ_flange_twist", "YQ_flange_twist_wheel", "YQ_flange_twist_end",
                 "twist_admissible", "margin_yq_twist", "margin_unloading_twist"}
@@ -215,7 +216,7 @@ def test_the_loaded_wagon_is_assessed_on_twisted_track_too():
 
 
 def test_the_csv_carries_the_twisted_track_where_it_is_enabled(paper_twisted):
-    from ykq_engine.cli_sweep import CSV_COLUMNS, csv_text
+    from ykq_engine.cli.sweep import CSV_COLUMNS, csv_text
     _, r, _ = paper_twisted
     rows = list(csv.reader(io.StringIO(csv_text(r))))
     header = rows[0]

@@ -2,7 +2,7 @@
 
 import ykq_engine
 from ykq_engine.case import FIELDS, MAX_NAME_CHARS
-from ykq_engine.report import build_workbook
+from ykq_engine.io.workbook import build_workbook
 
 
 def test_name_is_a_key_with_a_spec():

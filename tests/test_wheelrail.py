@@ -1,4 +1,4 @@
-"""Rigid contact geometry (ykq_engine.wheelrail) against closed forms: a conical wheel on a
+"""Rigid contact geometry (ykq_engine.profiles.contact_geometry) against closed forms: a conical wheel on a
 cylindrical (and a knife-edge) rail, a circular wheel on a circular rail, two-point contact,
 the harmonic linearisation of a bi-conical wheel, the roll, symmetry and over-widening.
 docs/contact-geometry.md, "Validation", derives each expected value."""
@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from ykq_engine import contact_search as cs, wheelrail as wr
-from ykq_engine.profile import Profile
-from ykq_engine.profile_files import ProfilePoints
+from ykq_engine.profiles import contact_geometry as wr, contact_search as cs
+from ykq_engine.profiles.delta_r import Profile
+from ykq_engine.profiles.files import ProfilePoints
 
 R0 = 460.0
 B = 1360.0
@@ -334,7 +334,7 @@ def test_delta_r_profile_roll_on_the_flange_side_level_on_the_other():
 def test_a_wheel_riding_on_its_flange_has_no_geometry():
     """S1002 on 60E1: beyond about 15 mm the contact passes the flank's steepest point and falls
     below 30 deg towards the flange tip: derailed, NaN, and the table stops there."""
-    from ykq_engine import profile_files as pf
+    from ykq_engine.profiles import files as pf
     pair = wr.prepare(pf.bundled_profile("S1002"), pf.bundled_profile("60E1"))
     res = wr.solve(pair, [10.0, 20.0, -20.0])
     assert res.valid.tolist() == [True, False, False]

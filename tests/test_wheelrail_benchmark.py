@@ -9,7 +9,7 @@ import csv
 import numpy as np
 import pytest
 
-from ykq_engine import profile_files as pf, wheelrail as wr
+from ykq_engine.profiles import contact_geometry as wr, files as pf
 
 D = pf.Path(__file__).parent / "data" / "profiles"
 MBENCH = wr.ContactSetup(gauge_mm=1435.0, flange_back_mm=1360.0, nominal_radius_mm=460.0,

@@ -8,7 +8,7 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from ykq_engine import profile_definition as pdef, profile_files as pf, wheelrail as wr
+from ykq_engine.profiles import contact_geometry as wr, definition as pdef, files as pf
 
 try:
     import tomllib
@@ -101,7 +101,7 @@ def test_60e1_head_width_is_72_mm():
 
 def test_60e1_inclined_1_40_matches_the_benchmark_rail():
     """The MBench UIC60 rail is inclined 1:40 in the file; the bundled 60E1 inclined 1:40 by
-    ``wheelrail.prepare`` and both re-referenced to the gauge point and the top: largest normal
+    ``profiles.contact_geometry.prepare`` and both re-referenced to the gauge point and the top: largest normal
     distance of the benchmark's points from our head over the top 15 mm."""
     setup_file = wr.ContactSetup(rail_inclination="inclined")
     w = pf.bundled_profile("S1002")

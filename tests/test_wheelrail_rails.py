@@ -1,4 +1,4 @@
-"""Rails placed right (ykq_engine.wheelrail): the gauge point walked along the profile as
+"""Rails placed right (ykq_engine.profiles.contact_geometry): the gauge point walked along the profile as
 EN 13848-1 defines it, rails that are already inclined, and warnings where a pair's geometry
 is implausible. Synthetic rails with hand-checkable numbers, and the real files of
 tests/data/profiles (from the CONTACT package, github.com/eve70a/CONTACT, Apache License 2.0;
@@ -9,8 +9,8 @@ import math
 import numpy as np
 import pytest
 
-from ykq_engine import profile_files as pf, wheelrail as wr
-from ykq_engine.profile_files import ProfilePoints
+from ykq_engine.profiles import contact_geometry as wr, files as pf
+from ykq_engine.profiles.files import ProfilePoints
 
 D = pf.Path(__file__).parent / "data" / "profiles"
 S1002 = pf.bundled_profile("S1002")
@@ -126,7 +126,7 @@ def test_the_tilt_of_a_head_with_parallel_sides_is_its_rotation():
 
 def test_the_tilt_of_the_60e1_head_inclined_1_40():
     """On the 1:20 side faces the midpoint line's slope is atan(1/40) (1 + 1/400) to first order
-    (wheelrail.rail_head_tilt_deg): 1.4357 deg; the benchmark's rail, inclined 1:40 in its file,
+    (profiles.contact_geometry.rail_head_tilt_deg): 1.4357 deg; the benchmark's rail, inclined 1:40 in its file,
     reads the same."""
     expected = math.degrees(math.atan(1.0 / 40.0)) * (1.0 + 1.0 / 400.0)
     r = pf.bundled_profile("60E1")
@@ -272,7 +272,7 @@ def test_the_benchmark_rail_inclined_twice_warns_three_times():
 
 
 def test_the_case_geometry_carries_the_warnings():
-    from ykq_engine import profile_pair as pp
+    from ykq_engine.profiles import pair as pp
     w, rail = pf.read_profile(D / "MBench_S1002_v3.prw"), pf.read_profile(D / "MBench_UIC60_v3.prr")
     g = pp.geometry(w, rail, wr.ContactSetup(rail_inclination="1:40"))
     assert len(g.warnings) == 3 and g.warnings == g.pair.warnings

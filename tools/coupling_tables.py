@@ -8,8 +8,8 @@ engine as it is: the paper case with the B36 forces from the coupling geometry a
 import numpy as np
 
 import ykq_engine
-from ykq_engine import coupling
 from ykq_engine.case import default_couplings
+from ykq_engine.coupling import loads as coupling
 
 RADII = (150.0, 250.0, 350.0)
 

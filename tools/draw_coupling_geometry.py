@@ -3,7 +3,7 @@
     PYTHONPATH=src python tools/draw_coupling_geometry.py [out.svg]
     PYTHONPATH=src python tools/draw_coupling_geometry.py --table   # the doc's F-against-R table
 
-Three panels, all computed by ykq_engine.coupling_geometry with its defaults:
+Three panels, all computed by ykq_engine.coupling.geometry with its defaults:
 (a) three wagons as chords of the curve R = 150 m (true scale), (b) plan view of the coupled
 ends at R = 150 m with the screw fully tightened (true scale, wagon B is wagon A mirrored
 through the interface plane), (c) buffer force F against R for the three tightening levels.
@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ykq_engine import coupling_geometry as cg
+from ykq_engine.coupling import geometry as cg
 
 OUT = Path(__file__).resolve().parents[1] / "docs" / "coupling-geometry.svg"
 WIDTH, HEIGHT = 960, 1330

@@ -16,11 +16,11 @@ import sys
 from pathlib import Path
 
 import ykq_engine
-from ykq_engine.casefile import read_case
-from ykq_engine.report import write_workbook
-from ykq_engine.report_study import write_study_workbook
-from ykq_engine.study import Axis, Study
-from ykq_engine.study_run import run_study
+from ykq_engine.io.casefile import read_case
+from ykq_engine.io.workbook import write_workbook
+from ykq_engine.io.workbook_study import write_study_workbook
+from ykq_engine.studies.run import run_study
+from ykq_engine.studies.study import Axis, Study
 
 ROOT = Path(__file__).resolve().parents[1]
 DPI = 80

@@ -26,9 +26,9 @@ from .case import (
                    Wagon,
                    paper_case,
 )
-from .casefile import case_from_dict, case_to_dict, dumps_case, load_case, loads_case, save_case
 from .derived import derive, speeds_kmh
-from .profile import Profile, load_profile_csv, s78
+from .io.casefile import case_from_dict, case_to_dict, dumps_case, load_case, loads_case, save_case
+from .profiles.delta_r import Profile, load_profile_csv, s78
 from .sweeping import CaseResult, GridResult, SweepResult, sweep, sweep_grid
 from .validation import validate
 from .version import __version__

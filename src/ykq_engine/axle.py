@@ -10,9 +10,9 @@ from typing import TypeAlias
 
 import numpy as np
 
-from . import contact, creep
+from . import contact_mechanics as contact, creep
 from .arrays import FloatArray, FloatLike
-from .profile import Profile, wheel_delta_r_mm
+from .profiles.delta_r import Profile, wheel_delta_r_mm
 from .units import mm_to_m
 
 

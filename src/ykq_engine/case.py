@@ -20,11 +20,12 @@ from collections.abc import Callable, Iterable
 from dataclasses import MISSING, dataclass, field, fields, replace
 from typing import Any, TypeVar, cast
 
-from . import coupling as _coupling, coupling_geometry as _cg, profile_pair
-from .contact import PAPER_FRICTION
-from .coupling import B36_PRESETS, PRESETS, WITHOUT_MOMENT
-from .profile import Profile, s78
-from .profile_pair import WheelRailPair, is_pair
+from .contact_mechanics import PAPER_FRICTION
+from .coupling import geometry as _cg, loads as _coupling
+from .coupling.loads import B36_PRESETS, PRESETS, WITHOUT_MOMENT
+from .profiles import pair as profile_pair
+from .profiles.delta_r import Profile, s78
+from .profiles.pair import WheelRailPair, is_pair
 from .track import TABLE1_MAX_RADIUS_M, TABLE1_MIN_RADIUS_M
 
 
@@ -224,7 +225,7 @@ class Track:
 
 @dataclass(frozen=True)
 class ProfileSetup:
-    """Set-up of a wheel/rail pair (keys ``contact.profile.<name>``; ykq_engine.profile_pair):
+    """Set-up of a wheel/rail pair (keys ``contact.profile.<name>``; ykq_engine.profiles.pair):
     the Manchester Contact Benchmark's, r0 = wagon.wheel_radius_m. Kept (and unused) while the
     profile is a table of points."""
 
@@ -249,7 +250,7 @@ class Contact:
     friction_c0: float = PAPER_FRICTION[0]
     friction_c1: float = PAPER_FRICTION[1]
     friction_c2: float = PAPER_FRICTION[2]
-    #: a table of points (S78 or measured) or a wheel/rail pair (profile_pair.WheelRailPair)
+    #: a table of points (S78 or measured) or a wheel/rail pair (profiles.pair.WheelRailPair)
     profile: Profile | WheelRailPair = field(default_factory=s78)
     profile_setup: ProfileSetup = field(default_factory=ProfileSetup)
 
@@ -263,7 +264,7 @@ class CouplingCase:
     """One coupling case. ``force_from = "entered"`` (the paper's way, and every file written
     before the coupling geometry existed): C_T, F_TLC and BG as entered. ``"geometry"``: C_T and F from the coupling
     geometry ([coupling_geometry]) at the case's radius with the screw tightening and the train
-    force; BG as entered, or None for the geometric lever (``coupling.loads``)."""
+    force; BG as entered, or None for the geometric lever (``coupling.loads.loads``)."""
 
     label: str
     enabled: bool = True
@@ -302,11 +303,11 @@ class CouplingCase:
     @property
     def moment_kNm(self) -> float:
         """M_TLC = BG F_TLC of the entered values, eq. (19) (the moment of force_from = entered;
-        ``coupling.loads`` gives the moment of either source at a radius). NaN without BG."""
+        ``coupling.loads.loads`` gives the moment of either source at a radius). NaN without BG."""
         return _coupling.moment_kNm(math.nan if self.bg_m is None else self.bg_m, self.force_kN)  # eq. (19)
 
 
-#: defaults of the coupling geometry (coupling_geometry.CouplingGeometry), one place
+#: defaults of the coupling geometry (coupling.geometry.CouplingGeometry), one place
 _GEOMETRY_DEFAULTS = {f.name: f.default for f in fields(_cg.CouplingGeometry) if f.default is not MISSING}
 
 
@@ -352,7 +353,7 @@ class Limits:
 @dataclass(frozen=True)
 class Propel:
     """Propelling through an S-curve (``[propel]``; docs/method.md, "Propelling through an
-    S-curve"; ``ykq_engine.s_curve``): two opposite-hand curves joined by a straight, two
+    S-curve"; ``ykq_engine.propelling.s_curve``): two opposite-hand curves joined by a straight, two
     layouts (two straight lengths, EN 15839's short and no intermediate straight), the speed and
     the largest compressive force of the map; neighbours of 0 m are the assessed wagon."""
 
@@ -440,7 +441,7 @@ class StudySettings:
     """The study a case file keeps (``[study]``; docs/study.md): one swept input ``key`` (a
     numeric key, ``coupling[n].force_kN`` for a coupling case's), ``count`` values from
     ``start`` to ``stop``. Not an input of the sweep: it is what the Study window (and
-    ``ykq-engine study`` without ``--vary``) runs. ``ykq_engine.study.settings_problems``
+    ``ykq-engine study`` without ``--vary``) runs. ``ykq_engine.studies.study.settings_problems``
     checks it."""
 
     key: str = "track.radius_m"
@@ -527,7 +528,7 @@ class Case:
         makes it "custom"; setting F_TLC of a case whose forces come from the geometry makes them
         entered (force_from = "entered": the F typed is the one used). A changed ``limits.flange_angle_deg`` on a case
         with a wheel/rail pair turns ``limits.flange_angle_from_profile`` off (the angle given
-        is taken). ``contact.profile.wheel``/``.rail`` take a ``profile_pair.ProfileRef``."""
+        is taken). ``contact.profile.wheel``/``.rail`` take a ``profiles.pair.ProfileRef``."""
         if key == "name":
             return replace(self, name=value)
         ck = parse_coupling_key(key)
@@ -540,8 +541,8 @@ class Case:
         if key in PROFILE_REF_KEYS:
             p = self.contact.profile
             if not is_pair(p) or not isinstance(value, profile_pair.ProfileRef):
-                raise CaseError([(key, _MISSING, "takes a profile_pair.ProfileRef of a wheel/rail pair (set "
-                                  "contact.profile to a profile_pair.WheelRailPair first)")])
+                raise CaseError([(key, _MISSING, "takes a profiles.pair.ProfileRef of a wheel/rail pair (set "
+                                  "contact.profile to a profiles.pair.WheelRailPair first)")])
             pair = WheelRailPair(value, p.rail) if PROFILE_REF_KEYS[key] == "wheel" else WheelRailPair(p.wheel, value)
             return replace(self, contact=replace(self.contact, profile=pair))
         if key == "limits.flange_angle_deg" and is_pair(self.contact.profile) and value != self.limits.flange_angle_deg:

@@ -212,7 +212,7 @@ ASSESSMENT: tuple[Quantity, ...] = (
        "the flanging-wheel Y/Q of the other admissible state (NaN: none)"),
 )
 
-# the coupling forces of each case at the case's radius (ykq_engine.coupling.loads; the same at
+# the coupling forces of each case at the case's radius (ykq_engine.coupling.loads.loads; the same at
 # every speed): entered (force_from = entered) or from the coupling geometry
 COUPLING: tuple[Quantity, ...] = (
     _q("C_T_mm", "C_T", "C_T", "mm", "buffer compression of the inner buffers: entered, or from the coupling "

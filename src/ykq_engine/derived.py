@@ -1,6 +1,6 @@
 """Values the engine derives from a case: cant h, over-widening S, clearance sigma, V_max,
 polar distances p_c and p_s, Q0, G_cs, F_v, the flange-contact displacement y_f and the flange
-angle of Nadal's limit (both from a wheel/rail pair when the case gives one, profile_pair), and
+angle of Nadal's limit (both from a wheel/rail pair when the case gives one, profiles.pair), and
 the speed grid. Also the cross-field checks (profile coverage, Hertz/Kalker table range,
 friction, wheel unloading)."""
 
@@ -12,10 +12,11 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import contact, forces, geometry, profile_pair, track
+from . import contact_mechanics as contact, curving_geometry as geometry, forces, track
 from .arrays import FloatArray
 from .columns import DERIVED
-from .profile import MAX_DELTA_R_MM
+from .profiles import pair as profile_pair
+from .profiles.delta_r import MAX_DELTA_R_MM
 from .units import G_ACC_M_S2, daN_m2_to_kN_m2, kN_to_tf, mm_to_m, tf_to_kN
 
 if TYPE_CHECKING:
@@ -45,7 +46,7 @@ class Derived:
     #: the flange angle of Nadal's limit and where it comes from (limits.flange_angle_deg or the pair)
     flange_angle_deg: float
     flange_angle_source: str
-    #: the coupling forces of every coupling case at the case's radius (``coupling.loads``):
+    #: the coupling forces of every coupling case at the case's radius (``coupling.loads.loads``):
     #: set by the validation (``validation.check_and_derive``), None from ``derive`` alone
     coupling: Any = field(default=None, compare=False, repr=False)
 

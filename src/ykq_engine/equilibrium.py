@@ -37,7 +37,7 @@ from typing import Any, TypeAlias, overload
 import numpy as np
 import numpy.typing as npt
 
-from . import geometry
+from . import curving_geometry as geometry
 from .arrays import BoolArray, FloatArray, FloatLike, IntArray
 from .axle import AXLE_FIELDS, AxleState, LoadTerms, Model, axle_state, wheel_load_terms
 from .units import m_to_mm, mm_to_m

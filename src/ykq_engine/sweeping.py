@@ -16,11 +16,13 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from . import axle, coupling, creep, equilibrium, forces, profile_pair, track, twist, wheel_forces, wind
+from . import axle, creep, equilibrium, forces, track, twist, wheel_forces, wind
 from .arrays import BoolArray, FloatArray, FloatLike, IntArray, StrArray
 from .case import Case, CaseError, CouplingCase
+from .coupling import loads as coupling
 from .derived import LOADED, VMAX_MATCH_KMH, Curve, Derived, curve, derive, load_states, speeds_kmh
 from .limits import limit_values
+from .profiles import pair as profile_pair
 from .units import mm_to_m, tf_cm2_to_kN_m2
 from .validation import check_and_derive
 
@@ -84,7 +86,7 @@ class CaseResult:
     other_state: StrArray  # its name, '' where the state shown is the only admissible one
     Y1_other_kN: FloatArray  # its Y1 (NaN: none)
     YQ_flange_other: FloatArray  # its flanging-wheel Y/Q (NaN: none)
-    # --- the coupling forces at the case's radius (coupling.loads; the same at every speed) ---
+    # --- the coupling forces at the case's radius (coupling.loads.loads; the same at every speed) ---
     C_T_mm: FloatArray  # buffer compression: entered, or the inner buffers' from the geometry
     F_buffer_kN: FloatArray  # buffer force F: entered, or the inner buffers' from the geometry
     BG_m: FloatArray  # the lever of eq. (19): entered, or the geometric lever
@@ -665,7 +667,7 @@ class GridResult:
     state_admissible: BoolArray  # (n_couplings, n_radii, n_speeds)
     configuration: IntArray  # codes: the contact state the numbers belong to
     #: the coupling forces per case and radius, (n_couplings, n_radii): C_T [mm], F [kN], the
-    #: couple of one end M_TLC [kN m] and the lateral force F_c [kN] (coupling.loads)
+    #: couple of one end M_TLC [kN m] and the lateral force F_c [kN] (coupling.loads.loads)
     C_T_mm: FloatArray
     F_buffer_kN: FloatArray
     M_TLC_kNm: FloatArray

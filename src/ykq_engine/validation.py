@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import fields, replace
 
-from . import coupling as _coupling, coupling_geometry as _cg, derived, profile_pair, twist as _twist
+from . import derived, twist as _twist
 from .case import (
     _MISSING,
     FIELDS,
@@ -32,12 +32,14 @@ from .case import (
     check_number,
     uses_coupling_geometry,
 )
-from .coupling import COUPLING_MODELS, FORCE_SOURCES, PRESETS
+from .coupling import geometry as _cg, loads as _coupling
+from .coupling.loads import COUPLING_MODELS, FORCE_SOURCES, PRESETS
 from .limits import limit_problems
-from .profile import Profile
-from .profile_pair import is_pair
+from .profiles import pair as profile_pair
+from .profiles.contact_geometry import inclination_rad
+from .profiles.delta_r import Profile
+from .profiles.pair import is_pair
 from .track import TABLE1_MAX_RADIUS_M, TABLE1_MIN_RADIUS_M
-from .wheelrail import inclination_rad
 from .wind import DIRECTIONS
 
 #: the advice in the message of a radius beyond Table 1 (the GUI words it as the user acts there)
@@ -211,7 +213,7 @@ def _coupling_state_problems(case: Case, loads: _coupling.CouplingLoads) -> list
 
 def _setup_problems(setup: ProfileSetup) -> list[tuple[str, object, str]]:
     """The set-up of a wheel/rail pair: the numbers in their ranges, the inclination one the
-    contact geometry knows, the flange backs inside the gauge (wheelrail.ContactSetup)."""
+    contact geometry knows, the flange backs inside the gauge (profiles.contact_geometry.ContactSetup)."""
     out = []
     for name, key, spec in _SETUP_FIELDS:
         value = getattr(setup, name)

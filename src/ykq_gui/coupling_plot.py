@@ -1,5 +1,5 @@
 """The Coupling tab's small diagram: the buffer force F of the coupling geometry against the curve
-radius for the three screw-tightening levels (``coupling_geometry.force_against_radius``, no
+radius for the three screw-tightening levels (``coupling.geometry.force_against_radius``, no
 train force), the case's radius marked. The widget draws what the engine gives; no physics here."""
 
 from __future__ import annotations
@@ -9,8 +9,8 @@ import pyqtgraph as pg
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QSizePolicy
 
-from ykq_engine import coupling_geometry as cg
 from ykq_engine.case import RADIUS_MIN_WITH_EXPLICIT_S_M
+from ykq_engine.coupling import geometry as cg
 
 #: the levels drawn, with their colours (Okabe-Ito, as the result plots) and line styles
 LEVELS = (("none", "#0072B2", None), ("half", "#D55E00", (6, 3)), ("full", "#009E73", (2, 2)))

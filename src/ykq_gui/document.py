@@ -24,7 +24,7 @@ from PySide6.QtGui import QUndoCommand, QUndoStack
 import ykq_engine
 from ykq_engine import Case, wind
 from ykq_engine.case import parse_coupling_key
-from ykq_engine.coupling import PRESETS
+from ykq_engine.coupling.loads import PRESETS
 
 from .labels import WIND_DIRECTIONS, edit_text, label, modified_name
 

@@ -1,5 +1,5 @@
 """The main window's exports: the two diagrams as PNG or SVG, the Excel workbook and the study
-workbook (``ykq_engine.report``, ``ykq_engine.report_study``). An export is refused unless the
+workbook (``ykq_engine.io.workbook``, ``ykq_engine.io.workbook_study``). An export is refused unless the
 shown result is the current case's. A diagram is drawn apart for its picture
 (``ResultPlots.export_plot``): fonts and pens scaled to ``EXPORT_WIDTH_PX``, the case name,
 radius and method in the title, no hover cursor."""
@@ -13,7 +13,7 @@ from pathlib import Path
 
 from PySide6.QtWidgets import QFileDialog, QMessageBox
 
-from ykq_engine.atomic import resolve_target, write_atomic
+from ykq_engine.io.atomic import resolve_target, write_atomic
 
 _log = logging.getLogger(__name__)
 
@@ -135,7 +135,8 @@ class Exports:
             QMessageBox.warning(w, "Export Excel", "The case has problems; correct them before exporting.")
             return False
         start = w.doc.path.with_suffix(".xlsx") if w.doc.path else Path(w.files.last_dir()) / "ykq-results.xlsx"
-        return self._workbook("Export Excel", "Export Excel workbook", start, path, "report.write_workbook", w.result)
+        return self._workbook("Export Excel", "Export Excel workbook", start, path, "io.workbook.write_workbook",
+                              w.result)
 
     def export_pdf(self, path=None) -> bool:
         """The PDF report of the shown result (``pdf_report.write_pdf``): asks for the file unless
@@ -175,7 +176,7 @@ class Exports:
         return True
 
     def export_study(self, path=None) -> bool:
-        """The Study tab's result as a workbook (``report_study.write_study_workbook``); refused while
+        """The Study tab's result as a workbook (``io.workbook_study.write_study_workbook``); refused while
         the tab has no result of the current case."""
         w = self.win
         w.commit_pending(keep_focus=True)
@@ -187,12 +188,12 @@ class Exports:
         start = (w.doc.path.with_name(w.doc.path.stem + "-study.xlsx") if w.doc.path
                  else Path(w.files.last_dir()) / "ykq-study.xlsx")
         return self._workbook("Export study", "Export study workbook", start, path,
-                              "report_study.write_study_workbook", tab.result)
+                              "io.workbook_study.write_study_workbook", tab.result)
 
     def _workbook(self, title: str, dialog_title: str, start: Path, path, writer: str, result) -> bool:
         """Ask for the file (unless ``path`` is given; .xlsx added when no suffix is typed), write
         ``result`` with ``writer``, "module.function" of ``ykq_engine`` (the engine's atomic writer:
-        "report.write_workbook", imported when first used), and say so, or show why it failed."""
+        "io.workbook.write_workbook", imported when first used), and say so, or show why it failed."""
         w = self.win
         if path is None:
             path, _ = QFileDialog.getSaveFileName(w, dialog_title, str(start), "Excel workbook (*.xlsx)")
@@ -201,7 +202,7 @@ class Exports:
             if not Path(path).suffix:
                 path += ".xlsx"
         try:
-            module, name = writer.split(".")
+            module, name = writer.rsplit(".", 1)
             out = getattr(importlib.import_module(f"ykq_engine.{module}"), name)(result, path, case_file=w.doc.path)
         except (OSError, ImportError, ValueError) as exc:
             QMessageBox.critical(w, title, str(exc))

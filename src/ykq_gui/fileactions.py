@@ -12,9 +12,9 @@ from PySide6.QtWidgets import QFileDialog, QMessageBox
 
 import ykq_engine
 from ykq_engine import Case, CaseError, wind
-from ykq_engine.atomic import WriteError, shown_path
 from ykq_engine.case import format_problem
-from ykq_engine.casefile import read_case
+from ykq_engine.io.atomic import WriteError, shown_path
+from ykq_engine.io.casefile import read_case
 
 from . import labels as L, settings as app_settings
 
@@ -66,7 +66,7 @@ def _absolute(path) -> str:
 
 
 def defaulted_keys(path) -> list[str]:
-    """The inputs the case file at ``path`` leaves out (``ykq_engine.casefile.read_case``);
+    """The inputs the case file at ``path`` leaves out (``ykq_engine.io.casefile.read_case``);
     [] when it cannot be read again."""
     try:
         return read_case(path)[1]

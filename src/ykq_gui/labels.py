@@ -16,7 +16,7 @@ from ykq_engine.case import (
     spec_key,
 )
 from ykq_engine.input_labels import LABELS
-from ykq_engine.safe_text import shorten, single_line
+from ykq_engine.io.safe_text import shorten, single_line
 from ykq_engine.track import TABLE1_MAX_RADIUS_M, TABLE1_MIN_RADIUS_M
 from ykq_engine.validation import TABLE1_ADVICE
 
@@ -118,7 +118,7 @@ def beyond_table1(key: str, message: str) -> bool:
 
 def problem_text(key: str, value, message: str) -> str:
     """One problem as the GUI lists it: the engine's line (``format_problem``) on one line, the
-    value at most ``safe_text.ECHO_CHARS`` characters, with the advice worded as the user acts
+    value at most ``io.safe_text.ECHO_CHARS`` characters, with the advice worded as the user acts
     in the GUI (untick "from Table 1", not a case-file key)."""
     if beyond_table1(key, message):
         message = message.replace(TABLE1_ADVICE, _TABLE1_ACTION)

@@ -29,7 +29,7 @@ from PySide6.QtWidgets import (
 
 import ykq_engine
 from ykq_engine import Case, columns
-from ykq_engine.safe_text import single_line
+from ykq_engine.io.safe_text import single_line
 
 from . import settings as app_settings
 from .compute import Computer

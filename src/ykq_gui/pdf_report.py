@@ -24,7 +24,7 @@ footer. Its sections:
 The text is laid out by a ``QTextDocument`` (HTML tables, paged to the body of an A4 page) and
 painted page by page with the header and footer; the diagrams are pictures
 ``PICTURE_WIDTH_PX`` wide (about 200 dpi on the page). ``write_pdf`` writes the file
-atomically (``ykq_engine.atomic``). The command line's ``ykq-engine report CASE.toml --pdf
+atomically (``ykq_engine.io.atomic``). The command line's ``ykq-engine report CASE.toml --pdf
 OUT.pdf`` calls ``write_pdf`` through ``ykq_launch``, which runs Qt offscreen on Linux unless
 a platform is chosen."""
 
@@ -52,7 +52,7 @@ from PySide6.QtWidgets import QApplication
 
 from ykq_engine import FIELDS, __version__, columns
 from ykq_engine.assessment import NOT_ASSESSABLE, PASS, TWIST_CHECKS, TWIST_UNLOADING, TWIST_YQ, assess
-from ykq_engine.atomic import check_target, write_atomic
+from ykq_engine.io.atomic import check_target, write_atomic
 from ykq_engine.limits import EN14363_MIN_RADIUS_M
 from ykq_engine.sweeping import VERDICT_STEP_KMH
 
@@ -324,7 +324,7 @@ def twist_html(verdict) -> str:
     sources), per coupling case the flanging wheel's Y/Q on twisted track and its unloading
     dQ/Q0 with their limits and margins and the limiting twist, and the verdict's line as
     ``ykq-engine check`` words it (the twisted track governs, exceeds its limits in ...)."""
-    from ykq_engine.report import twist_summary_lines, twist_verdict_line
+    from ykq_engine.io.workbook import twist_summary_lines, twist_verdict_line
     t = verdict.twist
     rows: list = []
     for c in verdict.cases:
@@ -380,7 +380,7 @@ def diagrams_html(images) -> str:
 
 
 def inputs_html(result, case_file, defaulted) -> str:
-    from ykq_engine import profile_pair
+    from ykq_engine.profiles import pair as profile_pair
     case = result.case
     out = ["<h2 style='page-break-before: always'>Inputs</h2>",
            "<p class='small'>Every input of the case with its unit and where its value comes from; meaning and "
@@ -642,7 +642,7 @@ def paint_pages(doc: QTextDocument, writer: QPdfWriter, header: str, date_text: 
 def pdf_bytes(result, verdict=None, case_file=None, defaulted=None, now=None, edited=False) -> bytes:
     """The report of ``result`` (``ykq_engine.sweep``) as the bytes of a PDF file: ``verdict``
     its ``assess`` (computed when None), ``case_file`` the file it was read from, ``defaulted``
-    the inputs that file leaves out (``casefile.read_case``), ``edited`` True when the case was
+    the inputs that file leaves out (``io.casefile.read_case``), ``edited`` True when the case was
     edited since it was read or saved."""
     if QApplication.instance() is None:
         raise RuntimeError("the PDF report needs a QApplication (ykq_gui.pdf_report.ensure_application)")
@@ -686,10 +686,10 @@ def write_pdf(result, path, verdict=None, case_file=None, defaulted=None, now=No
 
 def write_pdf_with_s_curve(result, path, propel_result=None, **options) -> Path:
     """``write_pdf`` with the S-curve section whatever the case's [propel] (also its defaults:
-    ``ykq-engine report CASE --pdf OUT --propel``); ``propel_result``: ``s_curve.propel`` of the
+    ``ykq-engine report CASE --pdf OUT --propel``); ``propel_result``: ``propelling.s_curve.propel`` of the
     case where it is at hand (computed when None)."""
     if propel_result is None:
-        from ykq_engine.s_curve import propel
+        from ykq_engine.propelling.s_curve import propel
         propel_result = propel(result.case)
     token = S_CURVE_ASKED.set(propel_result)
     try:

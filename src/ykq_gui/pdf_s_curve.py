@@ -1,4 +1,4 @@
-"""The PDF report's S-curve section (propelling; ``ykq_engine.s_curve``), where the case asks for
+"""The PDF report's S-curve section (propelling; ``ykq_engine.propelling.s_curve``), where the case asks for
 it or the report is written with it (``pdf_report.write_pdf_with_s_curve``): the layouts, Z_max
 per load state and layout with the station and the limit that sets it, and the largest Y/Q over
 the stations against the compressive force Z (``s_curve_image``)."""
@@ -37,7 +37,7 @@ def s_curve_image(propel_result, width_px: int = PICTURE_WIDTH_PX) -> QImage:
     import pyqtgraph as pg
     import pyqtgraph.exporters as exporters
 
-    from ykq_engine.report_s_curve import largest_yq
+    from ykq_engine.io.workbook_s_curve import largest_yq
 
     from .plot_parts import PlotLook
     from .propel_tab import COLOURS, LIMIT_COLOUR
@@ -109,30 +109,30 @@ def s_curve_image(propel_result, width_px: int = PICTURE_WIDTH_PX) -> QImage:
 
 
 def s_curve_html(result, doc: QTextDocument, width_doc: int, propel_result=None) -> str:
-    """The "S-curve" section where the case asks for it (``report_s_curve.wanted``; "" otherwise):
+    """The "S-curve" section where the case asks for it (``io.workbook_s_curve.wanted``; "" otherwise):
     the layouts, Z_max per load state and layout with the station and the limit that sets it
     (as ``ykq-engine propel`` prints it), and the diagram of Y/Q against Z (``s_curve_image``,
-    a resource of ``doc``). ``propel_result``: ``s_curve.propel`` of the case (computed when None)."""
-    from ykq_engine import report_s_curve
-    from ykq_engine.s_curve import propel
+    a resource of ``doc``). ``propel_result``: ``propelling.s_curve.propel`` of the case (computed when None)."""
+    from ykq_engine.io import workbook_s_curve
+    from ykq_engine.propelling.s_curve import propel
     case = result.case
     asked = S_CURVE_ASKED.get()
     if propel_result is None and asked is not None and asked.case == case:
         propel_result = asked
-    if not report_s_curve.wanted(case) and propel_result is None:
+    if not workbook_s_curve.wanted(case) and propel_result is None:
         return ""
     pr = propel_result if propel_result is not None else propel(case)
     name = "ykq-s-curve.png"
     doc.addResource(QTextDocument.ResourceType.ImageResource, QUrl(name), s_curve_image(pr))
     first = next(iter(pr.results.values())).map
     rows = []
-    for (state, straight, z, station, limit), r in zip(report_s_curve.z_max_rows(pr), pr.results.values(),
+    for (state, straight, z, station, limit), r in zip(workbook_s_curve.z_max_rows(pr), pr.results.values(),
                                                          strict=True):  # a row per result
         colour = VERDICT_COLOURS[FAIL] if r.reached else VERDICT_COLOURS[PASS]
         rows.append([esc(state), number_text(straight, 1), f"<b><span style='color:{colour}'>{esc(z)}</span></b>",
                      esc(station), esc(limit)])
     out = ["<h2 style='page-break-before: always'>S-curve</h2>",
-           f"<p>{esc(report_s_curve.layouts_text(case))}.</p>",
+           f"<p>{esc(workbook_s_curve.layouts_text(case))}.</p>",
            html_table(("input", "key", "value", "unit"),
                   [[esc(input_label(k) or FIELDS[k].meaning), f"<span style='{KEY_STYLE}'>{esc(k)}</span>",
                     esc(value_text(case.get(k))), esc(FIELDS[k].unit)] for k in FIELDS if k.startswith("propel.")],
@@ -140,7 +140,7 @@ def s_curve_html(result, doc: QTextDocument, width_doc: int, propel_result=None)
            html_table(("load state", "intermediate straight [m]", "Z_max [kN]", "station [m]", "set by"), rows,
                   widths=(14, 18, 14, 14, 40), numeric=(1, 2, 3),
                   title="Z_max: the largest compressive force for which every limit holds"),
-           f"<p class='small'>{esc(report_s_curve.limits_text(first))}. Red: a limit is reached below "
+           f"<p class='small'>{esc(workbook_s_curve.limits_text(first))}. Red: a limit is reached below "
            f"propel.force_max_kN = {esc(f'{case.propel.force_max_kN:g}')} kN (ykq-engine propel exits 1); green: "
            "every limit holds up to it. The stations at Z_max: ykq-engine propel and the workbook's S-curve "
            "sheet.</p>",

@@ -1,4 +1,4 @@
-"""The S-curve tab: propelling through an S-curve (``ykq_engine.s_curve``; docs/method.md,
+"""The S-curve tab: propelling through an S-curve (``ykq_engine.propelling.s_curve``; docs/method.md,
 "Propelling through an S-curve").
 
 Left: the ``[propel]`` inputs (each field's objectName its case key, edited through the
@@ -8,11 +8,11 @@ scale with the three wagons at the worst station at Z_max of the layout with the
 and against the compressive force Z the largest flanging-wheel Y/Q over the stations (with the
 Y/Q limit) and the smallest buffer overlap margin (with 0), one curve per layout and load state.
 
-Computing (``s_curve.propel``, about 1.5 s for the paper case) runs when Compute is pressed, on
+Computing (``propelling.s_curve.propel``, about 1.5 s for the paper case) runs when Compute is pressed, on
 the GUI thread with a wait cursor; an edit of the case marks the result stale.
 
 Below: the smallest radius of the S-curve that holds a given compressive force Z
-(``s_curve_radius.radius_for_force``, both curves of one radius; 3-7 s, on Find radius). Z is a
+(``propelling.smallest_radius.radius_for_force``, both curves of one radius; 3-7 s, on Find radius). Z is a
 question asked of the case, as ``ykq-engine propel --radius-for Z``, not one of its inputs: it
 is not saved with the case (its field's objectName ``radius_for.force_kN`` is no case key).
 """
@@ -37,8 +37,9 @@ from PySide6.QtWidgets import (
 )
 
 import ykq_engine
-from ykq_engine import CaseError, s_curve, s_curve_radius
+from ykq_engine import CaseError
 from ykq_engine.case import FIELDS, format_problem
+from ykq_engine.propelling import s_curve, smallest_radius
 
 from . import labels as L
 from .fields import FieldSpin
@@ -86,7 +87,7 @@ class PropelTab(QWidget):
         super().__init__(parent)
         self.case = None
         self.result: s_curve.PropelResult | None = None
-        self.radius_scan: s_curve_radius.RadiusScan | None = None
+        self.radius_scan: smallest_radius.RadiusScan | None = None
         split = QSplitter(Qt.Orientation.Horizontal, self)
         # the inputs, Z_max and the radius search scroll: their height does not set the window's
         scroll = QScrollArea(split)
@@ -174,7 +175,7 @@ class PropelTab(QWidget):
         QGuiApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
         try:
             with np.errstate(all="ignore"):
-                scan = s_curve_radius.radius_for_force(self.case, float(self.radius_force.value()))
+                scan = smallest_radius.radius_for_force(self.case, float(self.radius_force.value()))
         except CaseError as exc:
             self.radius_answer.setText("\n".join(format_problem(*p) for p in exc.problems))
             return
@@ -184,7 +185,7 @@ class PropelTab(QWidget):
         self.radius_answer.setText(self.radius_text(scan))
 
     @staticmethod
-    def radius_text(scan: s_curve_radius.RadiusScan) -> str:
+    def radius_text(scan: smallest_radius.RadiusScan) -> str:
         """The answer as shown: the smallest radius (or that none holds), the holding intervals
         and the limit first exceeded over the radius grid."""
         r = scan.radius_m
@@ -200,7 +201,7 @@ class PropelTab(QWidget):
         lines = [head]
         if scan.intervals:
             lines.append("Radii that hold: " + ", ".join(f"{a:.2f} \u2026 {b:.2f} m" for a, b in scan.intervals) + ".")
-        lines.append("Limit first exceeded: " + s_curve_radius.runs_text(scan).replace(" ... ", " \u2026 ") + ".")
+        lines.append("Limit first exceeded: " + smallest_radius.runs_text(scan).replace(" ... ", " \u2026 ") + ".")
         return "\n".join(lines)
 
     def set_case(self, case) -> None:

@@ -6,7 +6,7 @@ The study is part of the case (``[study]``: key, start, stop, count), so its set
 edited through the document like every input: undoable, saved with the file.
 
 How it stays out of the way of editing: the engine gives the study as steps
-(``ykq_engine.study_run.study_steps``, then ``radius_speed_map_steps`` for the heat map), and
+(``ykq_engine.studies.run.study_steps``, then ``radius_speed_map_steps`` for the heat map), and
 ``StepRunner`` runs them on the GUI thread, as many as fit in ``SLICE_S`` per turn of the event
 loop (one step is one chunk of ``GUI_CHUNK_POINTS`` points or one value of a looped input:
 some 5-50 ms). Every event (typing, the other tab's sweep, Cancel) is handled between two
@@ -43,7 +43,9 @@ from PySide6.QtWidgets import (
 
 from ykq_engine import Case, CaseError, GridResult
 from ykq_engine.case import format_problem, parse_coupling_key
-from ykq_engine.study import (
+from ykq_engine.studies.maps import MAP_CHUNK_RADII, MAP_RADII, case_admissible, heat_map_axes, radius_speed_map_steps
+from ykq_engine.studies.run import study_steps
+from ykq_engine.studies.study import (
     MAX_COUNT,
     RADIUS_KEY,
     StudyResult,
@@ -54,8 +56,6 @@ from ykq_engine.study import (
     settings_problems,
     settings_study,
 )
-from ykq_engine.study_map import MAP_CHUNK_RADII, MAP_RADII, case_admissible, heat_map_axes, radius_speed_map_steps
-from ykq_engine.study_run import study_steps
 
 from .fields import FieldSpin
 from .labels import label

@@ -6,8 +6,8 @@ import pytest
 from PySide6.QtWidgets import QAbstractSpinBox, QCheckBox, QComboBox, QLabel
 
 import ykq_engine
-from ykq_engine import coupling, coupling_geometry as cg
 from ykq_engine.columns import format_number
+from ykq_engine.coupling import geometry as cg, loads as coupling
 from ykq_gui import coupling_plot
 from ykq_gui.panels.coupling import RESULT_DECIMALS
 

@@ -139,9 +139,9 @@ def _fake_report(monkeypatch):
     import sys
     import types
     calls = []
-    fake = types.ModuleType("ykq_engine.report")
+    fake = types.ModuleType("ykq_engine.io.workbook")
     fake.write_workbook = lambda result, path, case_file=None: calls.append((result, path, case_file)) or path
-    monkeypatch.setitem(sys.modules, "ykq_engine.report", fake)
+    monkeypatch.setitem(sys.modules, "ykq_engine.io.workbook", fake)
     monkeypatch.setattr(ykq_engine, "report", fake, raising=False)
     return calls
 

@@ -350,7 +350,7 @@ def test_export_excel_calls_the_engine_and_shows_its_errors(window, tmp_path, mo
     import sys
     import types
 
-    from ykq_engine.atomic import WriteError
+    from ykq_engine.io.atomic import WriteError
     calls = []
 
     def write_workbook(result, path, case_file=None):
@@ -359,9 +359,9 @@ def test_export_excel_calls_the_engine_and_shows_its_errors(window, tmp_path, mo
             raise WriteError(f"cannot write {path}: permission denied")
         return path
 
-    fake = types.ModuleType("ykq_engine.report")
+    fake = types.ModuleType("ykq_engine.io.workbook")
     fake.write_workbook = write_workbook
-    monkeypatch.setitem(sys.modules, "ykq_engine.report", fake)
+    monkeypatch.setitem(sys.modules, "ykq_engine.io.workbook", fake)
     monkeypatch.setattr(ykq_engine, "report", fake, raising=False)
     errors = []
     monkeypatch.setattr(QMessageBox, "critical", staticmethod(lambda *a, **k: errors.append(a[2])))

@@ -6,7 +6,7 @@ import pytest
 from PySide6.QtGui import QImage
 
 import ykq_engine
-from ykq_engine import s_curve
+from ykq_engine.propelling import s_curve
 from ykq_gui import pdf_report, pdf_s_curve
 
 from .test_pdf_report import pdf_text

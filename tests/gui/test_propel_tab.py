@@ -5,7 +5,7 @@ import numpy as np
 from PySide6.QtWidgets import QAbstractSpinBox
 
 import ykq_engine
-from ykq_engine import s_curve, s_curve_radius
+from ykq_engine.propelling import s_curve, smallest_radius as s_curve_radius
 
 from .helpers import type_value, widget
 

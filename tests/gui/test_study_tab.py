@@ -11,9 +11,9 @@ from PySide6.QtCore import QPointF, Qt, QTimer
 from PySide6.QtWidgets import QMessageBox
 
 import ykq_engine
-from ykq_engine.study import numeric_keys, settings_study
-from ykq_engine.study_map import MAP_RADII, MAP_SPEEDS, case_admissible
-from ykq_engine.study_run import run_study
+from ykq_engine.studies.maps import MAP_RADII, MAP_SPEEDS, case_admissible
+from ykq_engine.studies.run import run_study
+from ykq_engine.studies.study import numeric_keys, settings_study
 from ykq_gui import study_tab
 
 from .helpers import widget

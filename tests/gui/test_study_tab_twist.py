@@ -5,8 +5,8 @@ crossings, offered only where the case enables the twisted track."""
 import numpy as np
 from PySide6.QtCore import Qt
 
-from ykq_engine.study import settings_study
-from ykq_engine.study_run import run_study
+from ykq_engine.studies.run import run_study
+from ykq_engine.studies.study import settings_study
 from ykq_gui import study_tab
 
 

@@ -8,7 +8,7 @@ from PySide6.QtWidgets import QAbstractSpinBox, QCheckBox, QComboBox, QLabel, QL
 
 import ykq_engine
 from ykq_engine import FIELDS, columns, wind
-from ykq_engine.report import build_workbook
+from ykq_engine.io.workbook import build_workbook
 from ykq_gui import labels as L
 from ykq_gui.fields import FieldSpin
 

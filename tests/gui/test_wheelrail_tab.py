@@ -14,7 +14,7 @@ import pytest
 from PySide6.QtWidgets import QAbstractSpinBox, QCheckBox, QComboBox, QMessageBox
 
 import ykq_engine
-from ykq_engine import profile_pair as pp, wheelrail as wr
+from ykq_engine.profiles import contact_geometry as wr, pair as pp
 
 from .helpers import assert_plots_equal, engine, type_value, widget
 

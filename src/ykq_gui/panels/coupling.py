@@ -27,10 +27,11 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from ykq_engine import FIELDS, coupling as engine_coupling, coupling_geometry as cg
+from ykq_engine import FIELDS
 from ykq_engine.case import MAX_COUPLING_CASES, MAX_LABEL_CHARS
 from ykq_engine.columns import COUPLING as COUPLING_QUANTITIES, format_number
-from ykq_engine.coupling import B36_PRESETS, PRESETS, WITHOUT_MOMENT
+from ykq_engine.coupling import geometry as cg, loads as engine_coupling
+from ykq_engine.coupling.loads import B36_PRESETS, PRESETS, WITHOUT_MOMENT
 
 from .. import labels as L
 from ..coupling_plot import CouplingForcePlot
@@ -91,7 +92,7 @@ def _read_only(spin: FieldSpin, on: bool) -> None:
 class CouplingRow(QGroupBox):
     """One coupling case: on/off, name, preset, where F comes from (entered / the coupling
     geometry with the screw tightening), C_T, F_TLC, BG (or the geometric lever), the train force
-    Z, remove; and, read-only, C_T, F and M_TLC at the case's radius (``coupling.loads``)."""
+    Z, remove; and, read-only, C_T, F and M_TLC at the case's radius (``coupling.loads.loads``)."""
 
     #: its fields line up in its own grid, not in the panel's column (``Panel.align_columns``)
     aligns_own_columns = True
@@ -233,7 +234,7 @@ class CouplingRow(QGroupBox):
 
     def show_case(self, c, loads=None, k: int | None = None, model: str = "worst",
                   radius_m: float | None = None) -> None:
-        """Show coupling case ``c``; ``loads`` (``coupling.loads`` of the case, or None) and its
+        """Show coupling case ``c``; ``loads`` (``coupling.loads.loads`` of the case, or None) and its
         index ``k`` give the values at the radius ``radius_m``."""
         w: QWidget
         for w in (self.enabled, self.label, self.preset, self.bg_auto):
@@ -398,7 +399,7 @@ class CouplingPanel(Panel):
 
     def load_buffer(self, path: str) -> bool:
         """Read a buffer characteristic CSV and edit the case with it; a bad file is a message
-        naming the file and line (``coupling_geometry.load_buffer_characteristic_csv``)."""
+        naming the file and line (``coupling.geometry.load_buffer_characteristic_csv``)."""
         case = self.forms._case
         stroke = case.coupling_geometry.buffer_stroke_mm if case is not None else None
         try:
@@ -410,7 +411,7 @@ class CouplingPanel(Panel):
         return True
 
     def loads(self, case):
-        """``coupling.loads`` of the case shown (cached on what it depends on); None where the
+        """``coupling.loads.loads`` of the case shown (cached on what it depends on); None where the
         inputs give none (the validation names the field)."""
         key = (case.couplings, case.track.radius_m, case.coupling_geometry, case.wagon.pitch_m,
                case.method.coupling_model)

@@ -34,8 +34,9 @@ from PySide6.QtWidgets import (
     QVBoxLayout,
 )
 
-from ykq_engine import profile_pair as pp, s78, wheelrail
-from ykq_engine.profile_files import BUNDLED_ALIASES, RAIL, WHEEL
+from ykq_engine import s78
+from ykq_engine.profiles import contact_geometry, pair as pp
+from ykq_engine.profiles.files import BUNDLED_ALIASES, RAIL, WHEEL
 
 from .. import labels as L
 from .base import Panel
@@ -451,7 +452,7 @@ class WheelRailPanel(Panel):
                 self.points.setData([], [])
                 self.line.setData([], [])
         else:
-            t = wheelrail.table(geo.contact)
+            t = contact_geometry.table(geo.contact)
             y = t["lateral_mm"]
             self.dr_right.setData(y, t["delta_r_right_mm"], connect="finite")
             ty, tdr = np.asarray(geo.delta_r.lateral_mm), np.asarray(geo.delta_r.delta_r_mm)
@@ -476,7 +477,7 @@ class WheelRailPanel(Panel):
             gi.setRange(xRange=(-VIEW_RANGE_MM, VIEW_RANGE_MM), yRange=(-1, 1))
             return
         self.g_note.setVisible(False)
-        t = wheelrail.table(geo.contact)
+        t = contact_geometry.table(geo.contact)
         self.g_right.setData(t["lateral_mm"], t["contact_angle_right_deg"], connect="finite")
         self.g_left.setData(t["lateral_mm"], t["contact_angle_left_deg"], connect="finite")
         self.g_angle.setPos(geo.flange_angle_deg)
@@ -520,11 +521,11 @@ class WheelRailPanel(Panel):
             self.contact_text.setText("The contact plot needs a wheel/rail pair.")
             return
         try:
-            outlines = wheelrail.placed_outlines(geo.pair, y)
+            outlines = contact_geometry.placed_outlines(geo.pair, y)
         except ValueError as exc:
             self.contact_text.setText(f"y = {y:.2f} mm: {exc}")
             return
-        res = wheelrail.solve(geo.pair, [y])
+        res = contact_geometry.solve(geo.pair, [y])
         words = []
         for side in ("left", "right"):
             pi, wheel, rail, point = self.sides[side]
