@@ -9,6 +9,8 @@ Public API::
     verdict = ykq_engine.assess(result)     # limits, margins, pass / fail / not assessable
     ykq_engine.save_case(case, "my.toml")
     case = ykq_engine.load_case("my.toml")
+    for p in ykq_engine.validate(case):     # Problem: (key, value, message) with p.code
+        print(p.code, p.key, p.message)     # codes: ykq_engine.problems (RANGE, BEYOND_TABLE1, ...)
 """
 
 from .assessment import Verdict, assess
@@ -28,6 +30,7 @@ from .case import (
 )
 from .casefile import case_from_dict, case_to_dict, dumps_case, load_case, loads_case, save_case
 from .derived import derive, speeds_kmh
+from .problems import Problem
 from .profile import Profile, load_profile_csv, s78
 from .sweeping import CaseResult, GridResult, SweepResult, sweep, sweep_grid
 from .validation import validate
@@ -35,8 +38,8 @@ from .version import __version__
 
 __all__ = [
     "FIELDS", "Case", "CaseError", "CaseResult", "Contact", "CouplingCase", "GridResult", "Limits",
-    "Method", "Profile", "SpeedGrid", "StudySettings", "SweepResult", "Track", "Wagon", "__version__", "case_from_dict",
-    "case_to_dict", "derive", "dumps_case", "load_case", "load_profile_csv", "loads_case",
+    "Method", "Problem", "Profile", "SpeedGrid", "StudySettings", "SweepResult", "Track", "Wagon", "__version__",
+    "case_from_dict", "case_to_dict", "derive", "dumps_case", "load_case", "load_profile_csv", "loads_case",
     "paper_case", "s78", "save_case", "speeds_kmh", "sweep", "sweep_grid", "validate", "Verdict",
     "assess",
 ]

@@ -20,9 +20,10 @@ from collections.abc import Callable, Iterable
 from dataclasses import MISSING, dataclass, field, fields, replace
 from typing import Any, TypeVar, cast
 
-from . import coupling as _coupling, coupling_geometry as _cg, profile_pair
+from . import coupling as _coupling, coupling_geometry as _cg, problems as _problems, profile_pair
 from .contact import PAPER_FRICTION
 from .coupling import B36_PRESETS, PRESETS, WITHOUT_MOMENT
+from .problems import TYPE, UNKNOWN_KEY, Problem, as_problem
 from .profile import Profile, s78
 from .profile_pair import WheelRailPair, is_pair
 from .track import TABLE1_MAX_RADIUS_M, TABLE1_MIN_RADIUS_M
@@ -482,7 +483,7 @@ def _known_key(method: _Method) -> _Method:
                 known = [f"{m.group(1)}.{k.split('.', 1)[1]}" for k in FIELDS if k.startswith("coupling.")]
             else:
                 known = [*FIELDS, "contact.profile", *STUDY_KEYS]
-            raise CaseError([(str(key), _MISSING, unknown_key_text(key, known))]) from exc
+            raise CaseError([Problem(str(key), _MISSING, unknown_key_text(key, known), UNKNOWN_KEY)]) from exc
     return cast(_Method, checked)
 
 
@@ -540,8 +541,8 @@ class Case:
         if key in PROFILE_REF_KEYS:
             p = self.contact.profile
             if not is_pair(p) or not isinstance(value, profile_pair.ProfileRef):
-                raise CaseError([(key, _MISSING, "takes a profile_pair.ProfileRef of a wheel/rail pair (set "
-                                  "contact.profile to a profile_pair.WheelRailPair first)")])
+                raise CaseError([Problem(key, _MISSING, "takes a profile_pair.ProfileRef of a wheel/rail pair (set "
+                                         "contact.profile to a profile_pair.WheelRailPair first)", TYPE)])
             pair = WheelRailPair(value, p.rail) if PROFILE_REF_KEYS[key] == "wheel" else WheelRailPair(p.wheel, value)
             return replace(self, contact=replace(self.contact, profile=pair))
         if key == "limits.flange_angle_deg" and is_pair(self.contact.profile) and value != self.limits.flange_angle_deg:
@@ -652,12 +653,26 @@ def paper_case() -> Case:
 
 
 class CaseError(ValueError):
-    """A case with invalid fields. ``problems`` lists (key, value, message); ``str()`` gives
-    one line per problem: ``track.radius_m = -150: must be between 100 and 350 m``."""
+    """A case with invalid fields. ``problems`` lists ``problems.Problem``s, (key, value,
+    message) tuples with a ``code``; ``str()`` gives one line per problem:
+    ``track.radius_m = -150: must be between 100 and 350 m``. Plain (key, value, message)
+    tuples (of a script) are taken too, with the code ``problems.OTHER``."""
 
-    def __init__(self, problems: list[tuple[str, object, str]]):
-        self.problems = list(problems)
+    def __init__(self, problems: Iterable[Problem | tuple[str, object, str]]):
+        self.problems: list[Problem] = [as_problem(p) for p in problems]
         super().__init__("\n".join(format_problem(*p) for p in self.problems))
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickled with its problems (and the attributes of a subclass, e.g. a file's path):
+        ``Exception``'s own pickling would call ``CaseError(text)`` with the joined lines."""
+        return (_case_error, (type(self), self.problems), self.__dict__)
+
+
+def _case_error(cls: type[CaseError], problems: list[Problem]) -> CaseError:
+    """A CaseError (or subclass) rebuilt from its problems (``CaseError.__reduce__``)."""
+    exc = cls.__new__(cls)
+    CaseError.__init__(exc, problems)
+    return exc
 
 
 def format_problem(key: str, value: object, message: str) -> str:
@@ -668,7 +683,8 @@ def format_problem(key: str, value: object, message: str) -> str:
     return f"{key} = {show_value(value)}: {message}"
 
 
-_MISSING = object()
+#: the value of a problem that has none (``problems.MISSING``: a copy or a pickle keeps it)
+_MISSING = _problems.MISSING
 
 
 def show_value(value: object) -> str:

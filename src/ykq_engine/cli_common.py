@@ -21,6 +21,7 @@ from . import columns
 from .atomic import StrPath, WriteError, check_target, shown_path, write_atomic
 from .case import _MISSING, Case, CaseError, show_value
 from .casefile import read_case
+from .problems import Problem
 from .safe_text import ECHO_PATH_CHARS, shorten, single_line, terminal
 
 #: besides a run's size (``cli_study.MAX_STUDY_WORK`` and the other limits): what an equilibrium
@@ -230,7 +231,7 @@ def _print_problems(exc: CaseError) -> None:
 class _FileCaseError(CaseError):
     """Problems of a case file: each line is printed after the file's name."""
 
-    def __init__(self, path: str, problems: list[tuple[str, object, str]]):
+    def __init__(self, path: str, problems: Iterable[Problem | tuple[str, object, str]]):
         super().__init__(problems)
         self.path = path
 
