@@ -23,7 +23,7 @@ from typing import Any, TypeVar, cast
 from . import coupling as _coupling, coupling_geometry as _cg, problems as _problems, profile_pair
 from .contact import PAPER_FRICTION
 from .coupling import B36_PRESETS, PRESETS, WITHOUT_MOMENT
-from .problems import TYPE, UNKNOWN_KEY, Problem, as_problem
+from .problems import RANGE, TYPE, UNKNOWN_KEY, Problem, as_problem
 from .profile import Profile, s78
 from .profile_pair import WheelRailPair, is_pair
 from .track import TABLE1_MAX_RADIUS_M, TABLE1_MIN_RADIUS_M
@@ -701,20 +701,21 @@ def range_text(spec: FieldSpec) -> str:
     return f"must be between {spec.minimum:g} and {spec.maximum:g}{unit}"
 
 
-def check_number(spec: FieldSpec, value: object, maximum: float | None = None, minimum: float | None = None
-                 ) -> str | None:
-    """The problem with one numeric value, or None (``maximum``, ``minimum``: other than the spec's)."""
+def number_problem(key: str, spec: FieldSpec, value: object, maximum: float | None = None,
+                   minimum: float | None = None) -> Problem | None:
+    """The problem with one numeric value of ``key``, or None (``maximum``, ``minimum``: other
+    than the spec's): TYPE for no number or a non-finite one, RANGE outside the range."""
     if spec.optional and value is None:
         return None
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        return f"must be a number ({spec.unit})" if spec.unit else "must be a number"
+        return Problem(key, value, f"must be a number ({spec.unit})" if spec.unit else "must be a number", TYPE)
     if not math.isfinite(value):
-        return "must be a finite number"
+        return Problem(key, value, "must be a finite number", TYPE)
     hi = spec.maximum if maximum is None else maximum
     lo = spec.minimum if minimum is None else minimum
     assert lo is not None and hi is not None  # a number field has a range
     if value < lo or value > hi:
-        return range_text(replace(spec, minimum=lo, maximum=hi))
+        return Problem(key, value, range_text(replace(spec, minimum=lo, maximum=hi)), RANGE)
     return None
 
 

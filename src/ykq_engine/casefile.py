@@ -86,6 +86,7 @@ from .case import (
 )
 from .coupling import LEGACY_MODELS, PRESETS
 from .coupling_geometry import BufferCharacteristic, default_buffer_characteristic
+from .problems import CROSS_FIELD, FILE, FORMAT, POINTS, RANGE, REQUIRED, TYPE, UNKNOWN_KEY, Problem
 from .profile import BUILTIN_NAME, Profile, s78
 from .profile_pair import RAIL_KEY, WHEEL_KEY, WheelRailPair, is_pair, load_ref, spec_for
 from .safe_text import line_problem, shorten
@@ -95,8 +96,8 @@ from .validation import validate
 if TYPE_CHECKING:
     from _typeshed import DataclassInstance
 
-#: the problems of a case, (key, value, message) each, as CaseError holds them
-_Problems: TypeAlias = list[tuple[str, object, str]]
+#: the problems of a case, (key, value, message) each with its code, as CaseError holds them
+_Problems: TypeAlias = list[Problem]
 
 #: the case-file format this program writes and reads at most (1: ykq 0.1, no format_version;
 #: 2: coupling ends, payload, rail inclination "auto")
@@ -185,17 +186,17 @@ def _typed(key: str, value: object, kind: type, problems: _Problems) -> object:
     if kind is bool:
         if isinstance(value, bool):
             return value
-        problems.append((key, value, "must be true or false"))
+        problems.append(Problem(key, value, "must be true or false", TYPE))
     elif kind is str:
         if isinstance(value, str):
             return value
-        problems.append((key, value, "must be a text"))
+        problems.append(Problem(key, value, "must be a text", TYPE))
     else:
         number = _as_float(value)
         if number is None:
-            problems.append((key, value, "must be a number"))
+            problems.append(Problem(key, value, "must be a number", TYPE))
         elif not math.isfinite(number):
-            problems.append((key, _short(value), "must be a finite number"))
+            problems.append(Problem(key, _short(value), "must be a finite number", TYPE))
         else:
             return number
     return _MISSING
@@ -231,7 +232,7 @@ def _section(name: str, cls: type[DataclassInstance], data: object, problems: _P
              base_dir: StrPath | None = None) -> dict[str, Any]:
     prefix = prefix or name
     if not isinstance(data, dict):
-        problems.append((prefix, data, "must be a table"))
+        problems.append(Problem(prefix, data, "must be a table", TYPE))
         return {}
     known = {f.name for f in fields(cls)} - {"profile_setup"}
     points = _POINTS_TABLE.get(cls)
@@ -239,7 +240,8 @@ def _section(name: str, cls: type[DataclassInstance], data: object, problems: _P
     for k, v in data.items():
         key = f"{prefix}.{k}"
         if k not in known:
-            problems.append((key, _MISSING, unknown_key_text(key, [f"{prefix}.{n}" for n in known])))
+            problems.append(Problem(key, _MISSING, unknown_key_text(key, [f"{prefix}.{n}" for n in known]),
+                                    UNKNOWN_KEY))
             continue
         if k == points:
             if k == "profile":
@@ -264,12 +266,14 @@ def _profile(data: object, problems: _Problems,
     """[contact.profile]: (the profile, its set-up); the profile None after a problem."""
     key = "contact.profile"
     if not isinstance(data, dict):
-        problems.append((key, data, "must be a table with name [, lateral_mm, delta_r_mm], or wheel and rail"))
+        problems.append(Problem(key, data, "must be a table with name [, lateral_mm, delta_r_mm], or wheel and rail",
+                                TYPE))
         return None, ProfileSetup()
     known = (*_TABLE_KEYS, *_PAIR_KEYS, *_SETUP_NAMES)
     for k in data:
         if k not in known:
-            problems.append((f"{key}.{k}", _MISSING, unknown_key_text(f"{key}.{k}", [f"{key}.{n}" for n in known])))
+            known_keys = [f"{key}.{n}" for n in known]
+            problems.append(Problem(f"{key}.{k}", _MISSING, unknown_key_text(f"{key}.{k}", known_keys), UNKNOWN_KEY))
     given: dict[str, Any] = {}
     for name in _SETUP_NAMES:
         if name in data:
@@ -286,22 +290,22 @@ def _pair(data: dict[str, Any], problems: _Problems, base_dir: StrPath | None) -
     key = "contact.profile"
     mixed = [k for k in _TABLE_KEYS if k in data]
     if mixed:
-        problems.append((f"{key}.{mixed[0]}", _MISSING, "belongs to a table of points; a wheel/rail pair "
-                         "(wheel, rail) takes no name, lateral_mm or delta_r_mm"))
+        problems.append(Problem(f"{key}.{mixed[0]}", _MISSING, "belongs to a table of points; a wheel/rail pair "
+                                "(wheel, rail) takes no name, lateral_mm or delta_r_mm", CROSS_FIELD))
     refs = {}
     for kind, k in (("wheel", WHEEL_KEY), ("rail", RAIL_KEY)):
         spec = data.get(kind)
         if spec is None:
-            problems.append((k, _MISSING, f"a wheel/rail pair needs both wheel and rail: give the {kind} "
-                             f"('{profile_pair.BUNDLED_BY_KIND[kind][0]}' or a file)"))
+            problems.append(Problem(k, _MISSING, f"a wheel/rail pair needs both wheel and rail: give the {kind} "
+                                    f"('{profile_pair.BUNDLED_BY_KIND[kind][0]}' or a file)", REQUIRED))
             continue
         if not isinstance(spec, str):
-            problems.append((k, _short(spec), "must be a text: a bundled profile's name or a file name"))
+            problems.append(Problem(k, _short(spec), "must be a text: a bundled profile's name or a file name", TYPE))
             continue
         try:
             refs[kind] = load_ref(spec, kind, base_dir)
         except (ValueError, OSError) as exc:  # ProfileFileError names the file and the line
-            problems.append((k, spec, str(exc)))
+            problems.append(Problem(k, spec, str(exc), FILE))
     if mixed or len(refs) < 2:
         return None
     return WheelRailPair(refs["wheel"], refs["rail"])
@@ -311,7 +315,7 @@ def _table(data: dict[str, Any], problems: _Problems) -> Profile | None:
     key = "contact.profile"
     name = data.get("name", BUILTIN_NAME)
     if not isinstance(name, str):
-        problems.append((f"{key}.name", name, "must be a text"))
+        problems.append(Problem(f"{key}.name", name, "must be a text", TYPE))
         return None
     pts = _named_points(data, key, name, ("lateral_mm", "delta_r_mm"), s78(), problems)
     return Profile(name, *pts) if isinstance(pts, tuple) else pts
@@ -324,16 +328,16 @@ def _buffer(data: object, problems: _Problems) -> BufferCharacteristic | None:
     """[coupling_geometry.buffer]: the bundled characteristic by its name, or points."""
     key = "coupling_geometry.buffer"
     if not isinstance(data, dict):
-        problems.append((key, data, "must be a table with name [, stroke_mm, force_kN]"))
+        problems.append(Problem(key, data, "must be a table with name [, stroke_mm, force_kN]", TYPE))
         return None
     for k in data:
         if k not in _BUFFER_KEYS:
-            problems.append((f"{key}.{k}", _MISSING,
-                             unknown_key_text(f"{key}.{k}", [f"{key}.{n}" for n in _BUFFER_KEYS])))
+            problems.append(Problem(f"{key}.{k}", _MISSING,
+                                    unknown_key_text(f"{key}.{k}", [f"{key}.{n}" for n in _BUFFER_KEYS]), UNKNOWN_KEY))
     builtin = default_buffer_characteristic()
     name = data.get("name", builtin.name)
     if not isinstance(name, str):
-        problems.append((f"{key}.name", name, "must be a text"))
+        problems.append(Problem(f"{key}.name", name, "must be a text", TYPE))
         return None
     pts = _named_points(data, key, name, ("stroke_mm", "force_kN"), builtin, problems)
     return BufferCharacteristic(name, *pts) if isinstance(pts, tuple) else pts
@@ -356,19 +360,19 @@ def _named_points(data: dict[str, Any], key: str, name: str, columns: tuple[str,
     has = tuple(c in data for c in columns)
     if not any(has):
         if name != builtin.name:
-            problems.append((f"{key}.name", name, f"only the bundled '{builtin.name}' may be given "
-                             f"without points; add {columns[0]} and {columns[1]}"))
+            problems.append(Problem(f"{key}.name", name, f"only the bundled '{builtin.name}' may be given "
+                                    f"without points; add {columns[0]} and {columns[1]}", REQUIRED))
             return None
         return builtin
     if not all(has):
-        problems.append((key, _MISSING, f"needs both {columns[0]} and {columns[1]}"))
+        problems.append(Problem(key, _MISSING, f"needs both {columns[0]} and {columns[1]}", POINTS))
         return None
     pts: list[tuple[float, ...]] = []
     for k in columns:
         v = data[k]
         numbers = [_as_float(x) for x in v] if isinstance(v, list) else None
         if numbers is None or any(x is None for x in numbers):
-            problems.append((f"{key}.{k}", _short(v), "must be a list of numbers"))
+            problems.append(Problem(f"{key}.{k}", _short(v), "must be a list of numbers", TYPE))
             return None
         pts.append(tuple(x for x in numbers if x is not None))
     return pts[0], pts[1]
@@ -394,21 +398,22 @@ def case_from_dict(data: dict[str, Any], base_dir: StrPath | None = None) -> Cas
     default: the working folder)."""
     problems: _Problems = []
     if not isinstance(data, dict):
-        raise CaseError([("case", _MISSING, "must be a TOML table")])
+        raise CaseError([Problem("case", _MISSING, "must be a TOML table", TYPE)])
     known = {"format_version", "name", "coupling", "study", *_SECTIONS}
     for k in data:
         if k not in known:
-            problems.append((k, _MISSING, unknown_key_text(k, sorted(known))))
+            problems.append(Problem(k, _MISSING, unknown_key_text(k, sorted(known)), UNKNOWN_KEY))
     version = data.get("format_version", 1)
     if isinstance(version, bool) or not isinstance(version, int) or version < 1:
-        problems.append(("format_version", version, f"must be a whole number 1 to {FORMAT_VERSION}"))
+        problems.append(Problem("format_version", version, f"must be a whole number 1 to {FORMAT_VERSION}",
+                                TYPE if isinstance(version, bool) or not isinstance(version, int) else RANGE))
     elif version > FORMAT_VERSION:
-        raise CaseError([("format_version", version,
-                          f"this file is of format version {version}, written by a later ykq; this one reads "
-                          f"versions 1 to {FORMAT_VERSION}: open it with the later version")])
+        raise CaseError([Problem("format_version", version,
+                                 f"this file is of format version {version}, written by a later ykq; this one reads "
+                                 f"versions 1 to {FORMAT_VERSION}: open it with the later version", FILE)])
     name = data.get("name", Case().name)
     if not isinstance(name, str):
-        problems.append(("name", name, "must be a text"))
+        problems.append(Problem("name", name, "must be a text", TYPE))
         name = Case().name
     parts: dict[str, Any] = {}
     for section, cls in _SECTIONS.items():
@@ -423,13 +428,13 @@ def case_from_dict(data: dict[str, Any], base_dir: StrPath | None = None) -> Cas
     if raw is None:
         couplings = list(default_couplings("entered"))  # the paper's four cases, as in the first case files
     elif not isinstance(raw, list):
-        problems.append(("coupling", raw, "must be an array of tables [[coupling]]"))
+        problems.append(Problem("coupling", raw, "must be an array of tables [[coupling]]", TYPE))
     else:
         for i, item in enumerate(raw, 1):
             values = _section("coupling", CouplingCase, item, problems, prefix=f"coupling[{i}]")
             if "label" not in values:
                 if isinstance(item, dict) and "label" not in item:
-                    problems.append((f"coupling[{i}].label", _MISSING, "is required"))
+                    problems.append(Problem(f"coupling[{i}].label", _MISSING, "is required", REQUIRED))
                 values["label"] = "?"
             couplings.append(CouplingCase(**_coupling_defaults(values)))
     study_given = _study(data.get("study", {}), problems)
@@ -462,21 +467,21 @@ def _study(data: object, problems: _Problems) -> StudySettings:
     """[study] (the study the case keeps; ``study.settings_problems`` checks the key against
     the case once it is built): key a text, start and stop numbers, count a whole number."""
     if not isinstance(data, dict):
-        problems.append(("study", data, "must be a table"))
+        problems.append(Problem("study", data, "must be a table", TYPE))
         return StudySettings()
     values: dict[str, Any] = {}
     names = [f.name for f in fields(StudySettings)]
     for k, v in data.items():
         key = f"study.{k}"
         if k not in names:
-            problems.append((key, _MISSING, unknown_key_text(key, [f"study.{n}" for n in names])))
+            problems.append(Problem(key, _MISSING, unknown_key_text(key, [f"study.{n}" for n in names]), UNKNOWN_KEY))
         elif k == "key":
             t = _typed(key, v, str, problems)
             if t is not _MISSING:
                 values[k] = t
         elif k == "count":
             if isinstance(v, bool) or not isinstance(v, int):
-                problems.append((key, _short(v), "must be a whole number (the number of values)"))
+                problems.append(Problem(key, _short(v), "must be a whole number (the number of values)", TYPE))
             else:
                 values[k] = v
         else:
@@ -506,9 +511,9 @@ def _method(values: dict[str, Any], problems: _Problems) -> Method:
         base = replace(Method.for_variant(variant), coupling_model=model)
         for k, v in values.items():
             if getattr(base, k) != v:
-                problems.append((f"method.{k}", v, f"contradicts method.variant = '{variant}' "
-                                 f"(which sets it {str(getattr(base, k)).lower()}); "
-                                 "use variant = 'custom' to mix switches"))
+                problems.append(Problem(f"method.{k}", v, f"contradicts method.variant = '{variant}' "
+                                        f"(which sets it {str(getattr(base, k)).lower()}); "
+                                        "use variant = 'custom' to mix switches", CROSS_FIELD))
         return base
     return replace(Method(), variant=variant, coupling_model=model, **values)
 
@@ -527,12 +532,12 @@ def _parse(text: str, source: str) -> dict[str, Any]:
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise CaseError([(source, _MISSING, f"is not valid TOML: {exc}")]) from exc
+        raise CaseError([Problem(source, _MISSING, f"is not valid TOML: {exc}", FILE)]) from exc
     except RecursionError as exc:
-        raise CaseError([(source, _MISSING, _TOO_DEEP)]) from exc
+        raise CaseError([Problem(source, _MISSING, _TOO_DEEP, FILE)]) from exc
     if not data:
-        raise CaseError([(source, _MISSING, "holds no case (the file is empty or has only comments); "
-                          "start from File > New or examples/paper_ks_r150.toml")])
+        raise CaseError([Problem(source, _MISSING, "holds no case (the file is empty or has only comments); "
+                                 "start from File > New or examples/paper_ks_r150.toml", FILE)])
     return data
 
 
@@ -540,7 +545,7 @@ def _from_data(data: dict[str, Any], source: str, base_dir: StrPath | None = Non
     try:
         return case_from_dict(data, base_dir)
     except RecursionError as exc:
-        raise CaseError([(source, _MISSING, _TOO_DEEP)]) from exc
+        raise CaseError([Problem(source, _MISSING, _TOO_DEEP, FILE)]) from exc
 
 
 def loads_case(text: str, source: str = "<text>", base_dir: StrPath | None = None) -> Case:
@@ -599,7 +604,7 @@ def read_case(path: StrPath | None) -> tuple[Case, list[str]]:
     """``load_case`` and the inputs the file left out (``defaulted_keys``). Relative profile
     file paths are taken from the file's folder."""
     if path is None or not str(path).strip():
-        raise CaseError([("case file", _MISSING, "no file name given (empty path)")])
+        raise CaseError([Problem("case file", _MISSING, "no file name given (empty path)", FILE)])
     p = Path(path)
     data = _parse(_read_text(p), str(p))
     return _from_data(data, str(p), Path(os.path.abspath(p)).parent), defaulted_keys(data)
@@ -622,23 +627,23 @@ def _read_text(p: Path) -> str:
             reason = "is a folder, not a case file"
         elif reason.startswith("is larger than"):
             reason += ": not a case file"
-        raise CaseError([(shown_path(p), _MISSING, reason)]) from exc
+        raise CaseError([Problem(shown_path(p), _MISSING, reason, FILE)]) from exc
     try:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise CaseError([(shown_path(p), _MISSING, f"is not UTF-8 text (byte {exc.start + 1} is "
-                          f"0x{raw[exc.start]:02x}): not a case file")]) from exc
+        raise CaseError([Problem(shown_path(p), _MISSING, f"is not UTF-8 text (byte {exc.start + 1} is "
+                                 f"0x{raw[exc.start]:02x}): not a case file", FILE)]) from exc
 
 
-def text_problems(case: Case) -> list[tuple[str, object, str]]:
+def text_problems(case: Case) -> list[Problem]:
     """The case name and the coupling case labels must be single lines without control
     characters (``safe_text.line_problem``): a line break in a name would forge a line of the
     command line's output, an ESC drive the terminal. Checked when a case file is read and
     before one is written."""
-    out: list[tuple[str, object, str]] = []
+    out: list[Problem] = []
     named = [("name", case.name)] + [(f"coupling[{i}].label", c.label) for i, c in enumerate(case.couplings, 1)]
     for key, text in named:
         problem = line_problem(text) if isinstance(text, str) else None
         if problem:
-            out.append((key, _Shortened(shorten(repr(text))), problem))
+            out.append(Problem(key, _Shortened(shorten(repr(text))), problem, FORMAT))
     return out

@@ -14,6 +14,7 @@ import numpy as np
 
 from .case import CaseError
 from .cli_common import _out, _write_text_file, check_outputs
+from .problems import RANGE, SIZE, Problem
 from .safe_text import csv_document, single_line
 
 if TYPE_CHECKING:
@@ -99,14 +100,14 @@ def _cmd_contact(args: argparse.Namespace) -> int:
     setup = wheelrail.ContactSetup(gauge_mm=args.gauge_mm, flange_back_mm=args.flange_back_mm,
                                    nominal_radius_mm=args.radius_mm, measuring_plane_mm=args.measuring_plane_mm,
                                    rail_inclination=args.inclination)
-    bad = [(_CONTACT_OPTIONS.get(k.rsplit(".", 1)[-1], k), v, m) for k, v, m in setup.problems()]
+    bad = [p.replace(key=_CONTACT_OPTIONS.get(p.key.rsplit(".", 1)[-1], p.key)) for p in setup.problems()]
     if not 0.0 < args.max_mm <= 40.0:  # NaN fails too
-        bad.append(("--max-mm", args.max_mm, "must be above 0 and at most 40 mm"))
+        bad.append(Problem("--max-mm", args.max_mm, "must be above 0 and at most 40 mm", RANGE))
     if not 0.01 <= args.step_mm <= 5.0:
-        bad.append(("--step-mm", args.step_mm, "must be between 0.01 and 5 mm"))
+        bad.append(Problem("--step-mm", args.step_mm, "must be between 0.01 and 5 mm", RANGE))
     elif not bad and 2 * args.max_mm / args.step_mm + 1 > MAX_CONTACT_ROWS:
-        bad.append(("--step-mm", args.step_mm, f"gives more than {MAX_CONTACT_ROWS} displacements up to "
-                    "--max-mm; use a larger step"))
+        bad.append(Problem("--step-mm", args.step_mm, f"gives more than {MAX_CONTACT_ROWS} displacements up to "
+                           "--max-mm; use a larger step", SIZE))
     if bad:
         raise CaseError(bad)
     wheel = profile_pair.load_ref(args.wheel, WHEEL).points

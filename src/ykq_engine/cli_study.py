@@ -36,6 +36,7 @@ from .cli_common import (
     load_case_named,
     problem_line,
 )
+from .problems import SIZE, UNKNOWN_KEY, Problem
 from .safe_text import csv_cell, csv_chunks, shorten, single_line
 
 if TYPE_CHECKING:
@@ -67,24 +68,21 @@ TEXT_CHUNK_LINES = 20_000
 # the study a case file keeps ([study]): its problems under study.start / stop / count
 # --------------------------------------------------------------------------------------------
 
-def settings_study_problems(case: Case, whole: bool) -> list[tuple[str, object, str]]:
+def settings_study_problems(case: Case, whole: bool) -> list[Problem]:
     """The problems ``ykq-engine study`` finds with the case's [study], under the keys of the
     case file (``study.start``, ``study.stop``, ``study.count``) and naming the input swept;
     ``whole`` False: only those of [study] itself (its range and count, what ``sweep`` and
     ``check`` refuse too), not those of the case at the range's ends."""
-    from .study import settings_study, study_problems
+    from .study import part_problem, settings_study, study_problems_by_part
     st = case.study
-    out: list[tuple[str, object, str]] = []
-    for key, value, message in study_problems(settings_study(case)):
-        m = str(message)
-        if key == st.key and m.startswith(("start", "stop")):
-            name, _, rest = m.partition(" ")
-            name = name.rstrip(":")
-            out.append((f"study.{name}", value, f"{rest}; [study] of the case file sweeps {st.key}"))
-        elif key == st.key and m.startswith("COUNT"):
-            out.append(("study.count", value, m.replace("COUNT", "the number of values")))
+    out: list[Problem] = []
+    for part, p in study_problems_by_part(settings_study(case)):
+        if part == "count" and p.key == st.key:
+            out.append(p.replace(key="study.count", message=f"the number of values {p.message}"))
+        elif part is not None and p.key == st.key:
+            out.append(p.replace(key=f"study.{part}", message=f"{p.message}; [study] of the case file sweeps {st.key}"))
         elif whole:
-            out.append((key, value, message))
+            out.append(p if part is None else part_problem(part, p))
     return out
 
 
@@ -259,31 +257,31 @@ def study_size(study: Study) -> dict[str, float]:
             "speeds": speeds, "weight": weight}
 
 
-def study_limit_problems(study: Study, xlsx: bool) -> list[tuple[str, object, str]]:
+def study_limit_problems(study: Study, xlsx: bool) -> list[Problem]:
     """The limits of one ``ykq-engine study`` run (``MAX_LOOPED_VALUES``, ``MAX_STUDY_WORK``,
     ``MAX_STUDY_ROWS``, with ``xlsx`` also ``MAX_STUDY_WORKBOOK_ROWS``), each naming the swept
     inputs and what to reduce."""
     from .study_run import _kind
     size = study_size(study)
     keys = " x ".join(f"{a.key} ({a.count} values)" for a in study.axes)
-    out: list[tuple[str, object, str]] = []
+    out: list[Problem] = []
     if size["looped"] > MAX_LOOPED_VALUES:
         names = " x ".join(f"{a.key} ({a.count} values)" for a in study.axes if _kind(a.key) == "case")
-        out.append(("--vary", _MISSING, f"{names}: at most {MAX_LOOPED_VALUES} values of an input solved one value at "
-                    "a time (each takes up to 0.6 s); only the radius and a coupling case's force_kN, bg_m and "
-                    "compression_mm are solved together: fewer values"))
+        out.append(Problem("--vary", _MISSING, f"{names}: at most {MAX_LOOPED_VALUES} values of an input solved one "
+                           "value at a time (each takes up to 0.6 s); only the radius and a coupling case's force_kN, "
+                           "bg_m and compression_mm are solved together: fewer values", SIZE))
     if size["work"] > MAX_STUDY_WORK:
         weight = f" x {size['weight']:g} (wind 'worst' 3, a wheel/rail pair 2)" if size["weight"] != 1 else ""
-        out.append(("--vary", _MISSING, f"{keys}: {size['equilibria']:.3g} equilibria ({size['rows']} rows x "
-                    f"{size['speeds']:.0f} speeds){weight}; at most {MAX_STUDY_WORK:.3g}: fewer values, a larger "
-                    "speed.step_kmh or fewer coupling cases"))
+        out.append(Problem("--vary", _MISSING, f"{keys}: {size['equilibria']:.3g} equilibria ({size['rows']} rows x "
+                           f"{size['speeds']:.0f} speeds){weight}; at most {MAX_STUDY_WORK:.3g}: fewer values, a "
+                           "larger speed.step_kmh or fewer coupling cases", SIZE))
     if size["rows"] > MAX_STUDY_ROWS:
-        out.append(("--vary", _MISSING, f"{keys}: {size['rows']} rows (study points x enabled coupling cases); "
-                    f"at most {MAX_STUDY_ROWS}: fewer values"))
+        out.append(Problem("--vary", _MISSING, f"{keys}: {size['rows']} rows (study points x enabled coupling cases); "
+                           f"at most {MAX_STUDY_ROWS}: fewer values", SIZE))
     elif xlsx and size["rows"] > MAX_STUDY_WORKBOOK_ROWS:
-        out.append(("--xlsx", _MISSING, f"the study workbook would hold {size['rows']} rows (study points x enabled "
-                    f"coupling cases); at most {MAX_STUDY_WORKBOOK_ROWS}: fewer values, or write --csv "
-                    f"(up to {MAX_STUDY_ROWS} rows)"))
+        out.append(Problem("--xlsx", _MISSING, f"the study workbook would hold {size['rows']} rows (study points x "
+                           f"enabled coupling cases); at most {MAX_STUDY_WORKBOOK_ROWS}: fewer values, or write --csv "
+                           f"(up to {MAX_STUDY_ROWS} rows)", SIZE))
     return out
 
 
@@ -295,24 +293,24 @@ def _parse_axes(texts: Iterable[str] | None) -> list[Axis]:
         try:
             axes.append(parse_axis(text))
         except CaseError as exc:
-            for key, value, message in exc.problems:
+            for p in exc.problems:
                 short = shorten(text)
-                problems.append((shorten(key), value, str(message).replace(text, short)))
+                problems.append(p.replace(key=shorten(p.key), message=str(p.message).replace(text, short)))
     if problems:
         raise CaseError(problems)
     return axes
 
 
-def _unindexed_coupling_keys(case: Case, axes: Iterable[Axis]) -> list[tuple[str, object, str]]:
+def _unindexed_coupling_keys(case: Case, axes: Iterable[Axis]) -> list[Problem]:
     """A swept ``coupling.force_kN``: the key a case cannot have; which it can."""
-    out: list[tuple[str, object, str]] = []
+    out: list[Problem] = []
     for a in axes:
         name = a.key[len("coupling."):] if a.key.startswith("coupling.") else None
         if name and f"coupling.{name}" in FIELDS:
             n = len(case.couplings)
             which = f"coupling[1].{name}" if n == 1 else f"one of coupling[1].{name} ... coupling[{n}].{name}"
-            out.append((a.key, _MISSING, f"unknown key: a coupling case's input names its case (did you mean "
-                        f"{which}?)"))
+            out.append(Problem(a.key, _MISSING, f"unknown key: a coupling case's input names its case (did you mean "
+                               f"{which}?)", UNKNOWN_KEY))
     return out
 
 

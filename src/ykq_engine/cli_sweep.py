@@ -34,6 +34,7 @@ from .cli_common import (
     read_case_named,
 )
 from .cli_study import _note_settings
+from .problems import SIZE, Problem
 from .safe_text import csv_cell, csv_document, single_line
 from .sweeping import SweepResult, sweep
 
@@ -271,9 +272,9 @@ def _check_workbook_rows(case: Case) -> None:
     n_cases = sum(1 for c in case.couplings if c.enabled)
     rows = n_speeds * n_cases
     if rows > MAX_WORKBOOK_ROWS:
-        raise CaseError([("--xlsx", _MISSING, f"the workbook would hold {rows} rows ({n_speeds} speeds x {n_cases} "
-                          f"coupling cases); at most {MAX_WORKBOOK_ROWS}: take a larger speed.step_kmh or "
-                          "fewer coupling cases, or write --csv (no limit)")])
+        raise CaseError([Problem("--xlsx", _MISSING, f"the workbook would hold {rows} rows ({n_speeds} speeds x "
+                                 f"{n_cases} coupling cases); at most {MAX_WORKBOOK_ROWS}: take a larger "
+                                 "speed.step_kmh or fewer coupling cases, or write --csv (no limit)", SIZE)])
 
 
 def comparison_text(check: Table4Check) -> str:

@@ -35,6 +35,7 @@ import numpy as np
 
 from .arrays import BoolArray, FloatArray, FloatLike, StrArray
 from .interpolation import pchip, pchip_slopes
+from .problems import CHOICE, CROSS_FIELD, POINTS, RANGE, REQUIRED, SIZE, TYPE, Problem
 from .profile import excerpt
 from .units import MM_PER_M, m_to_mm, mm_to_m
 
@@ -121,50 +122,54 @@ class BufferCharacteristic:
         return np.where(c <= 0.0, 0.0, inside + _SOLID_STOP_KN_PER_MM * np.maximum(c - top, 0.0))
 
     def problems(self, prefix: str = "coupling_geometry.buffer",
-                 buffer_stroke_mm: float | None = None) -> list[tuple[str, object, str]]:
-        """Validation problems as (key, value, message) triples (empty when valid)."""
-        out: list[tuple[str, object, str]] = []
+                 buffer_stroke_mm: float | None = None) -> list[Problem]:
+        """Validation problems as ``Problem`` (key, value, message, with its code; empty when
+        valid)."""
+        out: list[Problem] = []
         s, f = self.stroke_mm, self.force_kN
         ks, kf = f"{prefix}.stroke_mm", f"{prefix}.force_kN"
         if not isinstance(self.name, str) or not self.name.strip():
-            out.append((f"{prefix}.name", self.name, "must be a non-empty text"))
+            out.append(Problem(f"{prefix}.name", self.name, "must be a non-empty text",
+                               REQUIRED if isinstance(self.name, str) else TYPE))
         elif len(self.name) > MAX_NAME_CHARS:
-            out.append((f"{prefix}.name", self.name[:20] + "...", f"must be at most {MAX_NAME_CHARS} characters"))
+            out.append(Problem(f"{prefix}.name", self.name[:20] + "...", f"must be at most {MAX_NAME_CHARS} characters",
+                               SIZE))
         if len(s) > MAX_BUFFER_POINTS:
-            out.append((ks, len(s), f"has {len(s)} points; at most {MAX_BUFFER_POINTS}"))
+            out.append(Problem(ks, len(s), f"has {len(s)} points; at most {MAX_BUFFER_POINTS}", SIZE))
             return out
         if len(s) != len(f):
-            out.append((kf, len(f), f"must have as many points as {ks} ({len(s)})"))
+            out.append(Problem(kf, len(f), f"must have as many points as {ks} ({len(s)})", POINTS))
             return out
         if len(s) < 3:
-            out.append((ks, len(s), "needs at least 3 points: the origin (0 mm, 0 kN) and two more"))
+            out.append(Problem(ks, len(s), "needs at least 3 points: the origin (0 mm, 0 kN) and two more", POINTS))
             return out
         for key, vals, hi, unit in ((ks, s, 500.0, "mm"), (kf, f, 5000.0, "kN")):
             for v in vals:
                 if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                    out.append((key, v, "every point must be a finite number"))
+                    out.append(Problem(key, v, "every point must be a finite number", TYPE))
                     return out
                 if v < 0.0 or v > hi:
-                    out.append((key, v, f"every point must be between 0 and {hi:g} {unit}"))
+                    out.append(Problem(key, v, f"every point must be between 0 and {hi:g} {unit}", RANGE))
                     return out
         if s[0] != 0.0 or f[0] != 0.0:
-            out.append((ks, (s[0], f[0]), "must start at the origin (0 mm, 0 kN); a preloaded "
-                        "buffer is entered as a steep first segment, e.g. (0, 0) then (1, F0)"))
+            out.append(Problem(ks, (s[0], f[0]), "must start at the origin (0 mm, 0 kN); a preloaded "
+                               "buffer is entered as a steep first segment, e.g. (0, 0) then (1, F0)", POINTS))
         if any(b <= a for a, b in zip(s, s[1:], strict=False)):
-            out.append((ks, excerpt(s), "must be strictly increasing"))
+            out.append(Problem(ks, excerpt(s), "must be strictly increasing", POINTS))
         else:
             for k in range(len(s) - 1):
                 if s[k + 1] - s[k] < MIN_STROKE_SPACING_MM:
-                    out.append((ks, f"{s[k]:g}, {s[k + 1]:g}", f"points {k + 1} and {k + 2} are "
-                                f"{s[k + 1] - s[k]:.3g} mm apart; at least {MIN_STROKE_SPACING_MM:g} mm"))
+                    out.append(Problem(ks, f"{s[k]:g}, {s[k + 1]:g}", f"points {k + 1} and {k + 2} are "
+                                       f"{s[k + 1] - s[k]:.3g} mm apart; at least {MIN_STROKE_SPACING_MM:g} mm",
+                                       POINTS))
                     break
         if any(b <= a for a, b in zip(f, f[1:], strict=False)):
-            out.append((kf, excerpt(f), "must be strictly increasing (a buffer characteristic "
-                        "that is not increasing has no unique equilibrium)"))
+            out.append(Problem(kf, excerpt(f), "must be strictly increasing (a buffer characteristic "
+                               "that is not increasing has no unique equilibrium)", POINTS))
         if buffer_stroke_mm is not None and s[-1] > buffer_stroke_mm:
-            out.append((ks, s[-1], f"the last point lies beyond the buffer stroke "
-                        f"coupling_geometry.buffer_stroke_mm = {buffer_stroke_mm:g} mm; every "
-                        f"point must be between 0 and {buffer_stroke_mm:g} mm"))
+            out.append(Problem(ks, s[-1], f"the last point lies beyond the buffer stroke "
+                               f"coupling_geometry.buffer_stroke_mm = {buffer_stroke_mm:g} mm; every "
+                               f"point must be between 0 and {buffer_stroke_mm:g} mm", CROSS_FIELD))
         return out
 
 
@@ -608,21 +613,21 @@ def calibrate_draw_gear(geometry: CouplingGeometry, radius_m: float = PAPER_RADI
 # --------------------------------------------------------------------------------------------
 
 def problems(geometry: CouplingGeometry, prefix: str = "coupling_geometry",
-             radius_m: float | None = None) -> list[tuple[str, object, str]]:
-    """Every problem of the geometry as (key, value, message), empty when valid; with
-    ``radius_m`` also whether the buffer heads can touch at that radius (CG13)."""
-    out: list[tuple[str, object, str]] = []
+             radius_m: float | None = None) -> list[Problem]:
+    """Every problem of the geometry as ``Problem`` (key, value, message, with its code), empty
+    when valid; with ``radius_m`` also whether the buffer heads can touch at that radius (CG13)."""
+    out: list[Problem] = []
     for name, (unit, lo, hi, _meaning) in GEOMETRY_FIELDS.items():
         value = getattr(geometry, name)
         key = f"{prefix}.{name}"
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            out.append((key, value, f"must be a number ({unit})"))
+            out.append(Problem(key, value, f"must be a number ({unit})", TYPE))
         elif not math.isfinite(value):
-            out.append((key, value, "must be a finite number"))
+            out.append(Problem(key, value, "must be a finite number", TYPE))
         elif value < lo or value > hi:
-            out.append((key, value, f"must be between {lo:g} and {hi:g} {unit}"))
+            out.append(Problem(key, value, f"must be between {lo:g} and {hi:g} {unit}", RANGE))
     if not isinstance(geometry.buffer, BufferCharacteristic):
-        out.append((f"{prefix}.buffer", geometry.buffer, "must be a buffer characteristic by points"))
+        out.append(Problem(f"{prefix}.buffer", geometry.buffer, "must be a buffer characteristic by points", TYPE))
     else:
         stroke = geometry.buffer_stroke_mm
         ok = isinstance(stroke, (int, float)) and not isinstance(stroke, bool) and math.isfinite(stroke)
@@ -632,55 +637,58 @@ def problems(geometry: CouplingGeometry, prefix: str = "coupling_geometry",
     # cross-field checks, on single fields that are valid
     g = geometry
     if g.length_over_buffers_m <= g.pitch_m:
-        out.append((f"{prefix}.length_over_buffers_m", g.length_over_buffers_m,
-                    f"must be longer than the pitch a = {g.pitch_m:g} m (the buffers lie beyond the axles)"))
+        out.append(Problem(f"{prefix}.length_over_buffers_m", g.length_over_buffers_m,
+                           f"must be longer than the pitch a = {g.pitch_m:g} m (the buffers lie beyond the axles)",
+                           CROSS_FIELD))
     elif g.half_coupling_length_mm >= MM_PER_M * 0.5 * g.length_over_buffers_m:
-        out.append((f"{prefix}.half_coupling_length_mm", g.half_coupling_length_mm,
-                    f"must be shorter than half the length over buffers "
-                    f"({MM_PER_M * 0.5 * g.length_over_buffers_m:g} mm)"))
+        out.append(Problem(f"{prefix}.half_coupling_length_mm", g.half_coupling_length_mm,
+                           f"must be shorter than half the length over buffers "
+                           f"({MM_PER_M * 0.5 * g.length_over_buffers_m:g} mm)", CROSS_FIELD))
     if g.screw_tightening_range_mm >= g.half_coupling_length_mm:
-        out.append((f"{prefix}.screw_tightening_range_mm", g.screw_tightening_range_mm,
-                    f"must be shorter than the half-coupling length L_D = {g.half_coupling_length_mm:g} mm"))
+        out.append(Problem(f"{prefix}.screw_tightening_range_mm", g.screw_tightening_range_mm,
+                           f"must be shorter than the half-coupling length L_D = {g.half_coupling_length_mm:g} mm",
+                           CROSS_FIELD))
     if g.buffer_head_width_mm >= g.buffer_spacing_mm:
-        out.append((f"{prefix}.buffer_head_width_mm", g.buffer_head_width_mm,
-                    f"must be smaller than the buffer spacing {g.buffer_spacing_mm:g} mm"))
+        out.append(Problem(f"{prefix}.buffer_head_width_mm", g.buffer_head_width_mm,
+                           f"must be smaller than the buffer spacing {g.buffer_spacing_mm:g} mm", CROSS_FIELD))
     if out or radius_m is None:
         return out
     if not (isinstance(radius_m, (int, float)) and math.isfinite(radius_m)) \
             or radius_m <= 0.5 * g.length_over_buffers_m:
-        out.append(("track.radius_m", radius_m,
-                    f"must exceed half the length over buffers ({0.5 * g.length_over_buffers_m:g} m)"))
+        out.append(Problem("track.radius_m", radius_m,
+                           f"must exceed half the length over buffers ({0.5 * g.length_over_buffers_m:g} m)",
+                           CROSS_FIELD))
         return out
     theta = 0.5 * float(relative_yaw_rad(radius_m, g.length_over_buffers_m, g.pitch_m))
     offset = g.buffer_head_radius_mm * math.sin(theta)
     if offset > 0.5 * g.buffer_head_width_mm:
-        out.append((f"{prefix}.buffer_head_radius_mm", g.buffer_head_radius_mm,
-                    f"at R = {radius_m:g} m the buffer heads would touch {offset:.0f} mm off their axes, "
-                    f"outside the head (half width {0.5 * g.buffer_head_width_mm:g} mm): the buffers "
-                    f"cannot touch; the head radius must be at most "
-                    f"{0.5 * g.buffer_head_width_mm / math.sin(theta):.0f} mm"))
+        out.append(Problem(f"{prefix}.buffer_head_radius_mm", g.buffer_head_radius_mm,
+                           f"at R = {radius_m:g} m the buffer heads would touch {offset:.0f} mm off their axes, "
+                           f"outside the head (half width {0.5 * g.buffer_head_width_mm:g} mm): the buffers "
+                           f"cannot touch; the head radius must be at most "
+                           f"{0.5 * g.buffer_head_width_mm / math.sin(theta):.0f} mm", CROSS_FIELD))
     return out
 
 
 def coupling_case_problems(tightening: str, entered_mm: object, geometry: CouplingGeometry,
-                           train_force_kN: object = 0.0, prefix: str = "coupling[1]") -> list[tuple[str, object, str]]:
+                           train_force_kN: object = 0.0, prefix: str = "coupling[1]") -> list[Problem]:
     """Problems of one coupling case's geometry inputs (``prefix`` e.g. ``coupling[2]``)."""
-    out: list[tuple[str, object, str]] = []
+    out: list[Problem] = []
     if tightening not in TIGHTENING_LEVELS:
-        out.append((f"{prefix}.tightening", tightening,
-                    "must be one of " + ", ".join(repr(x) for x in TIGHTENING_LEVELS)))
+        out.append(Problem(f"{prefix}.tightening", tightening,
+                           "must be one of " + ", ".join(repr(x) for x in TIGHTENING_LEVELS), CHOICE))
     elif tightening == "entered":
         top = geometry.screw_tightening_range_mm
         if isinstance(entered_mm, bool) or not isinstance(entered_mm, (int, float)) \
                 or not math.isfinite(entered_mm):
-            out.append((f"{prefix}.tightening_mm", entered_mm, "must be a number (mm)"))
+            out.append(Problem(f"{prefix}.tightening_mm", entered_mm, "must be a number (mm)", TYPE))
         elif entered_mm < 0.0 or entered_mm > top:
-            out.append((f"{prefix}.tightening_mm", entered_mm,
-                        f"must be between 0 and {top:g} mm (the tightening range 2S^M, "
-                        "coupling_geometry.screw_tightening_range_mm)"))
+            out.append(Problem(f"{prefix}.tightening_mm", entered_mm,
+                               f"must be between 0 and {top:g} mm (the tightening range 2S^M, "
+                               "coupling_geometry.screw_tightening_range_mm)", CROSS_FIELD))
     if isinstance(train_force_kN, bool) or not isinstance(train_force_kN, (int, float)) \
             or not math.isfinite(train_force_kN):
-        out.append((f"{prefix}.train_force_kN", train_force_kN, "must be a number (kN)"))
+        out.append(Problem(f"{prefix}.train_force_kN", train_force_kN, "must be a number (kN)", TYPE))
     elif abs(train_force_kN) > 1000.0:
-        out.append((f"{prefix}.train_force_kN", train_force_kN, "must be between -1000 and 1000 kN"))
+        out.append(Problem(f"{prefix}.train_force_kN", train_force_kN, "must be between -1000 and 1000 kN", RANGE))
     return out

@@ -15,6 +15,7 @@ import numpy as np
 from . import contact, forces, geometry, profile_pair, track
 from .arrays import FloatArray
 from .columns import DERIVED
+from .problems import BEYOND_TABLE1, CROSS_FIELD, SIZE, Problem
 from .profile import MAX_DELTA_R_MM
 from .units import G_ACC_M_S2, daN_m2_to_kN_m2, kN_to_tf, mm_to_m, tf_to_kN
 
@@ -176,33 +177,35 @@ def speeds_kmh(case: Case, vmax: float | None = None) -> FloatArray:
 INTERPOLATION_CHECK_STEP_MM = 0.05
 
 
-def problems(case: Case, d: Derived) -> list[tuple[str, object, str]]:
+def problems(case: Case, d: Derived) -> list[Problem]:
     """Cross-field problems of a case whose single fields are in range; ``d`` = derive(case)."""
-    out: list[tuple[str, object, str]] = []
+    out: list[Problem] = []
     t, c = case.track, case.contact
     if t.overwidening_mm is None and not (track.TABLE1_MIN_RADIUS_M <= t.radius_m <= track.TABLE1_MAX_RADIUS_M):
-        out.append(("track.radius_m", t.radius_m, track.TABLE1_RADIUS_PROBLEM))
+        out.append(Problem("track.radius_m", t.radius_m, track.TABLE1_RADIUS_PROBLEM, BEYOND_TABLE1))
         return out
     n = (d.vmax_kmh - case.speed.first_kmh) / case.speed.step_kmh + 2
     if d.vmax_kmh < case.speed.first_kmh:
-        out.append(("speed.first_kmh", case.speed.first_kmh,
-                    f"must not exceed V_max = {d.vmax_kmh:.3f} km/h"))
+        out.append(Problem("speed.first_kmh", case.speed.first_kmh,
+                           f"must not exceed V_max = {d.vmax_kmh:.3f} km/h", CROSS_FIELD))
     elif n > MAX_SPEEDS:
-        out.append(("speed.step_kmh", case.speed.step_kmh,
-                    f"gives {int(n)} speeds up to V_max; at most {MAX_SPEEDS} (use a larger step)"))
+        out.append(Problem("speed.step_kmh", case.speed.step_kmh,
+                           f"gives {int(n)} speeds up to V_max; at most {MAX_SPEEDS} (use a larger step)", SIZE))
     lo, hi = -(d.flange_contact_mm + d.overwidening_mm), d.flange_contact_mm
     table = profile_pair.delta_r_table(case)
     pair = profile_pair.is_pair(c.profile)
     ys = table.lateral_mm
     if ys[0] > lo + 1e-12 or ys[-1] < hi - 1e-12:
         if profile_pair.is_pair(c.profile):  # the table runs to y_f; the interior wheel's side is its field side
-            out.append((profile_pair.WHEEL_KEY, c.profile.wheel.spec,
-                        f"on {c.profile.rail.name} the wheel {c.profile.wheel.name} touches its rail only "
-                        f"from y = {ys[0]:g} mm; the interior wheel at its rail's flange contact needs "
-                        f"-(y_f + S) = {lo:g} mm (the wheel profile is too narrow on its field side)"))
+            out.append(Problem(profile_pair.WHEEL_KEY, c.profile.wheel.spec,
+                               f"on {c.profile.rail.name} the wheel {c.profile.wheel.name} touches its rail only "
+                               f"from y = {ys[0]:g} mm; the interior wheel at its rail's flange contact needs "
+                               f"-(y_f + S) = {lo:g} mm (the wheel profile is too narrow on its field side)",
+                               CROSS_FIELD))
         else:
-            out.append(("contact.profile.lateral_mm", f"{ys[0]:g}..{ys[-1]:g}",
-                        f"must cover {lo:g}..{hi:g} mm (flange contact at the interior and exterior rail)"))
+            out.append(Problem("contact.profile.lateral_mm", f"{ys[0]:g}..{ys[-1]:g}",
+                               f"must cover {lo:g}..{hi:g} mm (flange contact at the interior and exterior rail)",
+                               CROSS_FIELD))
         return out
     # the interpolated curve between the points, where the axles can be (both rails' flange
     # contact and the play between): finite, within MAX_DELTA_R_MM, and inside Tables 2 and 3
@@ -212,10 +215,10 @@ def problems(case: Case, d: Derived) -> list[tuple[str, object, str]]:
     dr_key = profile_pair.WHEEL_KEY if pair else "contact.profile.delta_r_mm"
     worst = int(np.argmax(np.abs(np.nan_to_num(dr, nan=np.inf))))
     if not np.isfinite(dr[worst]) or abs(dr[worst]) > MAX_DELTA_R_MM:
-        out.append((dr_key, f"{float(dr[worst]):.4g} at {grid[worst]:.2f} mm",
-                    f"the three-point interpolation between the points reaches {float(dr[worst]):.4g} mm at "
-                    f"lateral {grid[worst]:.2f} mm; it must stay within +-{MAX_DELTA_R_MM:g} mm over "
-                    f"{lo:g}..{hi:g} mm (add points where the curve bends, or smooth the step)"))
+        out.append(Problem(dr_key, f"{float(dr[worst]):.4g} at {grid[worst]:.2f} mm",
+                           f"the three-point interpolation between the points reaches {float(dr[worst]):.4g} mm at "
+                           f"lateral {grid[worst]:.2f} mm; it must stay within +-{MAX_DELTA_R_MM:g} mm over "
+                           f"{lo:g}..{hi:g} mm (add points where the curve bends, or smooth the step)", CROSS_FIELD))
         return out
     radii = case.wagon.wheel_radius_m + mm_to_m(dr)
     beta = contact.hertz_angle_deg(radii, c.rail_head_radius_m)
@@ -228,11 +231,12 @@ def problems(case: Case, d: Derived) -> list[tuple[str, object, str]]:
         where = f"beta = {float(beta[k]):.1f} deg, g = {float(g[k]):.3f}: outside Tables 2 and 3 " \
                 "(beta >= 10 deg, g >= 0.1)"
         if beta0[0] >= 10.0 and g0[0] >= 0.1:
-            out.append((dr_key, f"{float(dr[k]):g} at {grid[k]:.2f} mm",
-                        f"at lateral {grid[k]:.2f} mm the rolling radius {radii[k]:.4f} m gives {where}"))
+            out.append(Problem(dr_key, f"{float(dr[k]):g} at {grid[k]:.2f} mm",
+                               f"at lateral {grid[k]:.2f} mm the rolling radius {radii[k]:.4f} m gives {where}",
+                               CROSS_FIELD))
         else:
-            out.append(("contact.rail_head_radius_m", c.rail_head_radius_m,
-                        f"with wheel radius {case.wagon.wheel_radius_m:g} m gives {where}"))
+            out.append(Problem("contact.rail_head_radius_m", c.rail_head_radius_m,
+                               f"with wheel radius {case.wagon.wheel_radius_m:g} m gives {where}", CROSS_FIELD))
     # wheel unloading at V_max and at standstill: Q_i must stay positive
     f_cn = forces.uncompensated_centrifugal_kN(np.array([d.vmax_kmh, 0.0]), t.radius_m, mm_to_m(d.cant_mm),
                                                t.half_gauge_m, d.suspended_mass_t, case.wagon.flexibility)
@@ -240,9 +244,9 @@ def problems(case: Case, d: Derived) -> list[tuple[str, object, str]]:
                                               case.wagon.wind_height_m, t.half_gauge_m,
                                               case.method.a7_load_transfer_each_axle)).max())
     if dq >= 0.9 * d.wheel_load_kN:
-        out.append(("wagon.wheel_load_t", case.wagon.wheel_load_t,
-                    f"the load transfer dQ = {dq:.1f} kN unloads a wheel below 10 % of Q0 = "
-                    f"{d.wheel_load_kN:.1f} kN: quasi-static curving does not apply"))
+        out.append(Problem("wagon.wheel_load_t", case.wagon.wheel_load_t,
+                           f"the load transfer dQ = {dq:.1f} kN unloads a wheel below 10 % of Q0 = "
+                           f"{d.wheel_load_kN:.1f} kN: quasi-static curving does not apply", CROSS_FIELD))
         return out
     qs = np.array([d.wheel_load_kN - dq, d.wheel_load_kN + dq])
     mu = contact.friction_coefficient(qs, c.friction)
@@ -250,8 +254,9 @@ def problems(case: Case, d: Derived) -> list[tuple[str, object, str]]:
         # name the coefficients that differ from the paper's law (all of them), else c0
         names = [f"contact.friction_c{k}" for k in range(3) if c.friction[k] != contact.PAPER_FRICTION[k]]
         for key in names or ["contact.friction_c0"]:
-            out.append((key, c.friction[int(key[-1])],
-                        f"the friction law mu = c0 + c1 Q + c2 Q^2 gives mu = {float(mu.min()):.3f}.."
-                        f"{float(mu.max()):.3f} for the wheel loads Q = {kN_to_tf(qs[0]):.2f}..{kN_to_tf(qs[1]):.2f} t "
-                        "of this case; it must stay between 0.01 and 1.5"))
+            out.append(Problem(key, c.friction[int(key[-1])],
+                               f"the friction law mu = c0 + c1 Q + c2 Q^2 gives mu = {float(mu.min()):.3f}.."
+                               f"{float(mu.max()):.3f} for the wheel loads Q = {kN_to_tf(qs[0]):.2f}.."
+                               f"{kN_to_tf(qs[1]):.2f} t of this case; it must stay between 0.01 and 1.5",
+                               CROSS_FIELD))
     return out

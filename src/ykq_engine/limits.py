@@ -17,6 +17,8 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
+from .problems import CROSS_FIELD, Problem
+
 if TYPE_CHECKING:
     from .case import Case, Limits
     from .derived import Derived
@@ -41,15 +43,15 @@ def prudhomme_limit_kN(alpha: float, wheel_load_kN: float) -> float:
     return alpha * (10.0 + 2.0 * wheel_load_kN / 3.0)
 
 
-def limit_problems(limits: Limits, flange_angle_deg: float | None = None) -> list[tuple[str, object, str]]:
+def limit_problems(limits: Limits, flange_angle_deg: float | None = None) -> list[Problem]:
     """Cross-field problems of a [limits] section whose fields are in range; ``flange_angle_deg``:
     the angle Nadal's limit takes (``derived.Derived.flange_angle_deg``; default the section's)."""
     angle = limits.flange_angle_deg if flange_angle_deg is None else flange_angle_deg
     nadal = nadal_limit(angle, limits.flange_friction)
     if nadal <= 0.0:
-        return [("limits.flange_friction", limits.flange_friction,
-                 f"must be below tan(flange angle) = {math.tan(math.radians(angle)):.3f}: "
-                 "Nadal's limit would not be positive")]
+        return [Problem("limits.flange_friction", limits.flange_friction,
+                        f"must be below tan(flange angle) = {math.tan(math.radians(angle)):.3f}: "
+                        "Nadal's limit would not be positive", CROSS_FIELD)]
     return []
 
 

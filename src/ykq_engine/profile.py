@@ -31,6 +31,7 @@ import numpy as np
 
 from .arrays import FloatArray, FloatLike
 from .interpolation import Lagrange3
+from .problems import POINTS, RANGE, REQUIRED, SIZE, TYPE, Problem
 
 BUILTIN_NAME = "S78"
 PREFIX = "contact.profile"  # the case key of the profile
@@ -67,49 +68,52 @@ class Profile:
     def is_builtin(self) -> bool:
         return self == s78()
 
-    def problems(self, prefix: str = PREFIX) -> list[tuple[str, object, str]]:
-        """Validation problems as (key, value, message) triples (found once per profile)."""
+    def problems(self, prefix: str = PREFIX) -> list[Problem]:
+        """Validation problems as ``Problem`` (key, value, message, with its code; found once
+        per profile)."""
         return list(self._problems) if prefix == PREFIX else self._find_problems(prefix)
 
     @cached_property
-    def _problems(self) -> tuple[tuple[str, object, str], ...]:
+    def _problems(self) -> tuple[Problem, ...]:
         return tuple(self._find_problems(PREFIX))
 
-    def _find_problems(self, prefix: str) -> list[tuple[str, object, str]]:
-        out: list[tuple[str, object, str]] = []
+    def _find_problems(self, prefix: str) -> list[Problem]:
+        out: list[Problem] = []
         y, d = self.lateral_mm, self.delta_r_mm
         if not isinstance(self.name, str) or not self.name.strip():
-            out.append((f"{prefix}.name", self.name, "must be a non-empty text"))
+            out.append(Problem(f"{prefix}.name", self.name, "must be a non-empty text",
+                               REQUIRED if isinstance(self.name, str) else TYPE))
         elif len(self.name) > MAX_NAME_CHARS:
-            out.append((f"{prefix}.name", self.name[:20] + "...", f"must be at most {MAX_NAME_CHARS} characters"))
+            out.append(Problem(f"{prefix}.name", self.name[:20] + "...", f"must be at most {MAX_NAME_CHARS} characters",
+                               SIZE))
         if len(y) > MAX_POINTS:
-            out.append((f"{prefix}.lateral_mm", len(y), f"has {len(y)} points; at most {MAX_POINTS}"))
+            out.append(Problem(f"{prefix}.lateral_mm", len(y), f"has {len(y)} points; at most {MAX_POINTS}", SIZE))
             return out
         if len(y) != len(d):
-            out.append((f"{prefix}.delta_r_mm", len(d),
-                        f"must have as many points as {prefix}.lateral_mm ({len(y)})"))
+            out.append(Problem(f"{prefix}.delta_r_mm", len(d),
+                               f"must have as many points as {prefix}.lateral_mm ({len(y)})", POINTS))
             return out
         if len(y) < 3:
-            out.append((f"{prefix}.lateral_mm", len(y),
-                        "needs at least 3 points for the 3-point Lagrange interpolation"))
+            out.append(Problem(f"{prefix}.lateral_mm", len(y),
+                               "needs at least 3 points for the 3-point Lagrange interpolation", POINTS))
             return out
         for key, vals, lim in ((f"{prefix}.lateral_mm", y, 100.0), (f"{prefix}.delta_r_mm", d, MAX_DELTA_R_MM)):
             for v in vals:
                 if not (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)):
-                    out.append((key, v, "every point must be a finite number"))
+                    out.append(Problem(key, v, "every point must be a finite number", TYPE))
                     return out
                 if abs(v) > lim:
-                    out.append((key, v, f"must be between {-lim:g} and {lim:g} mm"))
+                    out.append(Problem(key, v, f"must be between {-lim:g} and {lim:g} mm", RANGE))
                     return out
         if any(b <= a for a, b in zip(y, y[1:], strict=False)):
-            out.append((f"{prefix}.lateral_mm", excerpt(y), "must be strictly increasing"))
+            out.append(Problem(f"{prefix}.lateral_mm", excerpt(y), "must be strictly increasing", POINTS))
             return out
         for k in range(len(y) - 1):
             gap = y[k + 1] - y[k]
             if gap < MIN_SPACING_MM:
-                out.append((f"{prefix}.lateral_mm", f"{y[k]:g}, {y[k + 1]:g}",
-                            f"points {k + 1} and {k + 2} are {gap:.3g} mm apart; at least "
-                            f"{MIN_SPACING_MM:g} mm (merge or drop one)"))
+                out.append(Problem(f"{prefix}.lateral_mm", f"{y[k]:g}, {y[k + 1]:g}",
+                                   f"points {k + 1} and {k + 2} are {gap:.3g} mm apart; at least "
+                                   f"{MIN_SPACING_MM:g} mm (merge or drop one)", POINTS))
                 return out
         return out
         return out

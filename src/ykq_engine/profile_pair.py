@@ -41,6 +41,7 @@ import numpy as np
 
 from . import wheelrail
 from .arrays import FloatArray
+from .problems import CROSS_FIELD, Problem
 from .profile import Profile
 from .profile_files import (
     BUNDLED,
@@ -250,7 +251,7 @@ def delta_r_table(case: Case) -> Profile:
     return cast(Profile, case.contact.profile) if g is None else g.delta_r
 
 
-def problems(case: Case) -> list[tuple[str, object, str]]:
+def problems(case: Case) -> list[Problem]:
     """Problems of a pair that prevent its geometry (the single fields of the case valid):
     keyed contact.profile.wheel / .rail when one profile is to blame, else contact.profile."""
     p = case.contact.profile
@@ -263,8 +264,8 @@ def problems(case: Case) -> list[tuple[str, object, str]]:
         for kind, key in ((WHEEL, WHEEL_KEY), (RAIL, RAIL_KEY)):
             ref = p.ref(kind)
             if msg.startswith(f"{ref.points.source}:") or msg.startswith(f"{ref.points.name}:"):
-                return [(key, ref.spec, msg)]
-        return [(PREFIX, p.name, msg)]
+                return [Problem(key, ref.spec, msg, CROSS_FIELD)]
+        return [Problem(PREFIX, p.name, msg, CROSS_FIELD)]
     return []
 
 

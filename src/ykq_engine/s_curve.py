@@ -39,6 +39,7 @@ from .arrays import BoolArray, FloatArray, FloatLike, IntArray, StrArray
 from .case import Case, CaseError
 from .derived import LOADED, Derived, curve, derive, load_states
 from .limits import limit_values
+from .problems import CROSS_FIELD, Problem
 from .units import m_to_mm, mm_to_m
 from .validation import check_and_derive
 
@@ -593,8 +594,8 @@ def propel(case: Case, count: int = 101, forces: int = 50) -> PropelResult:
     """The map and Z_max for both layouts of ``case.propel``, the empty and the loaded wagon."""
     d0 = check_and_derive(case)
     p = case.propel
-    problems = [(f"propel.{k}", getattr(p, k), f"must be at most V_max = {curve(case, r).vmax_kmh:.3f} km/h of "
-                 f"the curve of radius {r:g} m")
+    problems = [Problem(f"propel.{k}", getattr(p, k), f"must be at most V_max = {curve(case, r).vmax_kmh:.3f} km/h "
+                        f"of the curve of radius {r:g} m", CROSS_FIELD)
                 for k, r in (("speed_kmh", p.radius_1_m), ("speed_kmh", p.radius_2_m))
                 if p.speed_kmh > float(curve(case, r).vmax_kmh)][:1]
     if problems:

@@ -14,6 +14,7 @@ import numpy.typing as npt
 from .arrays import BoolArray, FloatArray, FloatLike, IntArray
 from .case import FIELDS, Case, CaseError
 from .derived import LOADED, Derived, curve, derive, load_states
+from .problems import RANGE, Problem
 from .s_curve import LIMIT_NAMES, Layout, evaluate, stations_m
 from .validation import check_and_derive
 
@@ -103,8 +104,8 @@ def radius_for_force(case: Case, force_kN: float, step_m: float = RADIUS_STEP_M,
     spec = FIELDS["propel.radius_1_m"]
     lo_m, hi_m = float(spec.minimum or 0.0), float(spec.maximum or 0.0)
     if not 0.0 <= force_kN <= 2000.0:
-        raise CaseError([("force_kN", force_kN, "must be between 0 and 2000 kN (the compressive force of the "
-                          "radius search)")])
+        raise CaseError([Problem("force_kN", force_kN, "must be between 0 and 2000 kN (the compressive force of the "
+                                 "radius search)", RANGE)])
     d0 = check_and_derive(case)
     p = case.propel
     states = [d0] + ([replace(derive(case, LOADED), coupling=d0.coupling)] if LOADED in load_states(case) else [])

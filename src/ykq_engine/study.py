@@ -44,6 +44,7 @@ from .case import (
     spec_key,
     uses_coupling_geometry,
 )
+from .problems import BEYOND_TABLE1, CROSS_FIELD, FORMAT, RANGE, REQUIRED, SIZE, TYPE, UNKNOWN_KEY, Problem
 from .profile_pair import is_pair
 from .validation import TABLE1_ADVICE, check_and_derive
 
@@ -88,17 +89,18 @@ def parse_axis(text: str) -> Axis:
     the key and range are checked by ``validate_study``)."""
     m = _AXIS.match(text)
     if not m:
-        raise CaseError([(str(text).split("=", 1)[0] or text, _MISSING,
-                          f"'{text}': a swept input is KEY=START:STOP:COUNT, e.g. track.radius_m=100:350:51")])
+        raise CaseError([Problem(str(text).split("=", 1)[0] or text, _MISSING,
+                                 f"'{text}': a swept input is KEY=START:STOP:COUNT, e.g. track.radius_m=100:350:51",
+                                 FORMAT)])
     key, a, b, n = m.groups()
     try:
         start, stop = float(a), float(b)
     except ValueError:
-        raise CaseError([(key, f"{a}:{b}", "START and STOP must be numbers")]) from None
+        raise CaseError([Problem(key, f"{a}:{b}", "START and STOP must be numbers", TYPE)]) from None
     try:
         count = int(n)
     except ValueError:
-        raise CaseError([(key, n, "COUNT must be a whole number")]) from None
+        raise CaseError([Problem(key, n, "COUNT must be a whole number", TYPE)]) from None
     return Axis(key, start, stop, count)
 
 
@@ -136,7 +138,7 @@ def at_value(case: Case, key: str, value: float) -> Case:
     return out
 
 
-def _key_problems(case: Case, key: str) -> list[tuple[str, object, str]]:
+def _key_problems(case: Case, key: str) -> list[Problem]:
     """Why ``key`` cannot be swept for ``case`` (an unknown key with the closest one, a
     non-numeric input, a coupling case the case does not have); empty when it can."""
     spec = FIELDS.get(spec_key(key))
@@ -146,67 +148,98 @@ def _key_problems(case: Case, key: str) -> list[tuple[str, object, str]]:
             case.get(key)  # an unknown key: CaseError with the closest one
         except CaseError as exc:
             return list(exc.problems)
-        return [(key, _MISSING, "is not a numeric input (a study sweeps numbers: "
-                 + ", ".join(numeric_keys(case)[:3]) + ", ...)")]
+        return [Problem(key, _MISSING, "is not a numeric input (a study sweeps numbers: "
+                        + ", ".join(numeric_keys(case)[:3]) + ", ...)", TYPE)]
     ck = parse_coupling_key(key)
     if ck is not None and not 0 <= ck[0] < len(case.couplings):
-        return [(key, _MISSING, f"unknown key: the case has {len(case.couplings)} coupling cases")]
+        return [Problem(key, _MISSING, f"unknown key: the case has {len(case.couplings)} coupling cases", UNKNOWN_KEY)]
     return []
 
 
-def _count_problem(count: object) -> str | None:
-    if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= MAX_COUNT:
-        return f"COUNT must be a whole number from 1 to {MAX_COUNT}"
+def _count_problem(key: str, count: object) -> Problem | None:
+    """A count that is not a whole number from 1 to MAX_COUNT (the message without the word
+    for the count: "COUNT", "the number of values")."""
+    if isinstance(count, bool) or not isinstance(count, int):
+        return Problem(key, count, f"must be a whole number from 1 to {MAX_COUNT}", TYPE)
+    if not 1 <= count <= MAX_COUNT:
+        return Problem(key, count, f"must be a whole number from 1 to {MAX_COUNT}", RANGE)
     return None
 
 
-def _finite_problem(v: object) -> str | None:
+def _finite_problem(key: str, v: object) -> Problem | None:
     if isinstance(v, bool) or not isinstance(v, (int, float)):
-        return "must be a number"
+        return Problem(key, v, "must be a number", TYPE)
     if not math.isfinite(v):
-        return "must be a finite number"
+        return Problem(key, v, "must be a finite number", TYPE)
     return None
 
 
-def study_problems(study: Study) -> list[tuple[str, object, str]]:
-    """Every problem of a study's swept inputs (key, value, message); empty when it can run."""
+#: the parts of a swept input that its own problems are about (``end_problems``)
+PARTS = ("count", "start", "stop")
+
+
+def end_problems(case: Case, a: Axis) -> list[tuple[str, Problem]]:
+    """The problems of a swept input's own values, each with the part it is about (``PARTS``):
+    a count that is not a whole number from 1 to MAX_COUNT, ends that are not finite numbers or
+    lie outside the key's range (BEYOND_TABLE1 for a radius above Table 1 while the over-widening
+    comes from it); the messages without the part's name (``part_problem`` names it, as
+    ``study_problems`` does). ``a.key`` must be one a study can sweep (``_key_problems``)."""
+    spec = FIELDS[spec_key(a.key)]
+    count_problem = _count_problem(a.key, a.count)
+    if count_problem:
+        return [("count", count_problem)]
+    lo, hi = spec.minimum, spec.maximum
+    if a.key == RADIUS_KEY and case.track.overwidening_mm is not None:
+        lo, hi = RADIUS_MIN_WITH_EXPLICIT_S_M, RADIUS_MAX_WITH_EXPLICIT_S_M
+    assert lo is not None and hi is not None
+    out: list[tuple[str, Problem]] = []
+    for name, v in (("start", a.start), ("stop", a.stop)):
+        finite_problem = _finite_problem(a.key, v)
+        if finite_problem:
+            out.append((name, finite_problem))
+        elif not lo <= v <= hi:
+            msg, code = range_text(replace(spec, minimum=lo, maximum=hi)), RANGE
+            if a.key == RADIUS_KEY and hi == spec.maximum and v > hi:
+                msg += f" (Table 1; {TABLE1_ADVICE} for wider curves, then up to " \
+                       f"{RADIUS_MAX_WITH_EXPLICIT_S_M:g} m)"
+                code = BEYOND_TABLE1
+            out.append((name, Problem(a.key, v, msg, code)))
+    return out
+
+
+def part_problem(part: str, p: Problem) -> Problem:
+    """A problem of ``end_problems`` as ``study_problems`` gives it, naming its part: "COUNT
+    must be ...", "start must be a number", "stop: must be between ..."."""
+    if part == "count":
+        return p.replace(message=f"COUNT {p.message}")
+    return p.replace(message=f"{part} {p.message}" if p.code == TYPE else f"{part}: {p.message}")
+
+
+def study_problems_by_part(study: Study) -> list[tuple[str | None, Problem]]:
+    """Every problem of ``study_problems``, each with the part of a swept input it is about
+    ("count", "start", "stop": a problem of ``end_problems``, its message without the part's
+    name; None for every other problem)."""
     case = study.case
-    out: list[tuple[str, object, str]] = []
+    out: list[tuple[str | None, Problem]] = []
     if not 1 <= len(study.axes) <= 2:
-        return [("study", len(study.axes), "needs one or two swept inputs")]
+        return [(None, Problem("study", len(study.axes), "needs one or two swept inputs",
+                               REQUIRED if not study.axes else SIZE))]
     if not any(c.enabled for c in case.couplings):
-        return [("coupling", _MISSING, "no coupling case is enabled: a study needs one")]
+        return [(None, Problem("coupling", _MISSING, "no coupling case is enabled: a study needs one", REQUIRED))]
     keys = [a.key for a in study.axes]
     if len(set(keys)) != len(keys):
-        out.append((keys[0], _MISSING, "is swept twice"))
+        out.append((None, Problem(keys[0], _MISSING, "is swept twice", CROSS_FIELD)))
     for a in study.axes:
         key_problems = _key_problems(case, a.key)
         if key_problems:
-            out.extend(key_problems)
+            out.extend((None, p) for p in key_problems)
             continue
-        spec = FIELDS[spec_key(a.key)]
-        count_problem = _count_problem(a.count)
-        if count_problem:
-            out.append((a.key, a.count, count_problem))
-            continue
-        lo, hi = spec.minimum, spec.maximum
-        if a.key == RADIUS_KEY and case.track.overwidening_mm is not None:
-            lo, hi = RADIUS_MIN_WITH_EXPLICIT_S_M, RADIUS_MAX_WITH_EXPLICIT_S_M
-        assert lo is not None and hi is not None
-        for name, v in (("start", a.start), ("stop", a.stop)):
-            finite_problem = _finite_problem(v)
-            if finite_problem:
-                out.append((a.key, v, f"{name} {finite_problem}"))
-            elif not lo <= v <= hi:
-                msg = range_text(replace(spec, minimum=lo, maximum=hi))
-                if a.key == RADIUS_KEY and hi == spec.maximum and v > hi:
-                    msg += f" (Table 1; {TABLE1_ADVICE} for wider curves, then up to " \
-                           f"{RADIUS_MAX_WITH_EXPLICIT_S_M:g} m)"
-                out.append((a.key, v, f"{name}: {msg}"))
+        out.extend(end_problems(case, a))
     if out:
         return out
     if math.prod(study.shape) > MAX_STUDY_POINTS:
-        out.append((keys[-1], math.prod(study.shape), f"at most {MAX_STUDY_POINTS} study points"))
+        out.append((None, Problem(keys[-1], math.prod(study.shape), f"at most {MAX_STUDY_POINTS} study points",
+                                  SIZE)))
         return out
     # the whole case at the ends of every range (cross-field checks: profile coverage, wheel
     # unloading at V_max, friction); each problem says at which value it was found
@@ -215,34 +248,40 @@ def study_problems(study: Study) -> list[tuple[str, object, str]]:
         try:
             check_and_derive(at_value(case, key, v))
         except CaseError as exc:
-            out.extend((k, val, f"{m} (with {key} = {v:g})") for k, val, m in exc.problems)
+            out.extend((None, p.replace(message=f"{p.message} (with {key} = {v:g})")) for p in exc.problems)
     return out
+
+
+def study_problems(study: Study) -> list[Problem]:
+    """Every problem of a study's swept inputs (``Problem``: key, value, message, with its
+    code); empty when it can run."""
+    return [p if part is None else part_problem(part, p) for part, p in study_problems_by_part(study)]
 
 
 # --------------------------------------------------------------------------------------------
 # the study a case keeps ([study] of the case file)
 # --------------------------------------------------------------------------------------------
 
-def settings_problems(case: Case) -> list[tuple[str, object, str]]:
+def settings_problems(case: Case) -> list[Problem]:
     """What is wrong with ``case.study`` as such (keys ``study.key``, ``study.count``,
     ``study.start``, ``study.stop``): a key that cannot be swept, a count out of 1..MAX_COUNT,
     ends that are not finite numbers. Whether the ends lie in the key's range is asked when the
     study runs (``study_problems``, naming the key): a case whose radius range narrowed (S back
     from Table 1) still loads and saves with its study."""
     st = case.study
-    out: list[tuple[str, object, str]] = []
+    out: list[Problem] = []
     if not isinstance(st.key, str):
-        out.append(("study.key", st.key, "must be a text"))
+        out.append(Problem("study.key", st.key, "must be a text", TYPE))
     else:
-        out.extend(("study.key", st.key, f"{k}: {m}" if k != st.key else m) for k, _v, m in _key_problems(case, st.key))
-    count_problem = _count_problem(st.count)
+        out.extend(p.replace(key="study.key", value=st.key, message=f"{p.key}: {p.message}" if p.key != st.key
+                             else p.message) for p in _key_problems(case, st.key))
+    count_problem = _count_problem("study.count", st.count)
     if count_problem:
-        out.append(("study.count", st.count, count_problem.replace("COUNT", "the number of values")))
+        out.append(count_problem.replace(message=f"the number of values {count_problem.message}"))
     for name in ("start", "stop"):
-        v = getattr(st, name)
-        finite_problem = _finite_problem(v)
+        finite_problem = _finite_problem(f"study.{name}", getattr(st, name))
         if finite_problem:
-            out.append((f"study.{name}", v, finite_problem))
+            out.append(finite_problem)
     return out
 
 

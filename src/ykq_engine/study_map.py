@@ -15,6 +15,7 @@ from . import track
 from .arrays import BoolArray, FloatArray
 from .case import Case, CaseError
 from .derived import VMAX_MATCH_KMH, curve
+from .problems import BEYOND_TABLE1, Problem
 from .study import RADIUS_KEY, Axis, Study, check_study
 from .study_run import CHUNK_POINTS, Steps, drain
 from .sweeping import GridResult, sweep_grid
@@ -46,7 +47,7 @@ def radius_speed_map_steps(case: Case, radii_m: npt.ArrayLike, speeds_kmh: npt.A
     r = np.asarray(radii_m, dtype=float).ravel()
     check_study(Study(case, (Axis(RADIUS_KEY, float(r.min()), float(r.max()), 1),)))
     if np.any(~np.isfinite(track.overwidening_mm(r))) and case.track.overwidening_mm is None:
-        raise CaseError([(RADIUS_KEY, float(r.max()), track.TABLE1_RADIUS_PROBLEM)])
+        raise CaseError([Problem(RADIUS_KEY, float(r.max()), track.TABLE1_RADIUS_PROBLEM, BEYOND_TABLE1)])
     n = max(1, int(chunk_radii))
     parts: list[GridResult] = []
     total = -(-r.size // n)

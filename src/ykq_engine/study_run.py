@@ -35,6 +35,7 @@ from .arrays import BoolArray, FloatArray, IntArray
 from .case import _MISSING, Case, CaseError, CouplingCase, parse_coupling_key
 from .derived import VMAX_MATCH_KMH, Curve, Derived, curve
 from .limits import limit_values
+from .problems import CROSS_FIELD, Problem
 from .study import RADIUS_KEY, Study, StudyCase, StudyResult, at_value, check_study, crossings
 from .sweeping import _solve_grid
 from .validation import check_and_derive
@@ -216,7 +217,7 @@ def study_steps(study: Study, chunk_points: int | None = None) -> Steps[StudyRes
     if len(axes) == 2 and kinds[0] == kinds[1] == "coupling":
         kinds[1] = "case"  # two coupling fields: one vectorised, the other looped
     if len(axes) == 2 and kinds[0] == kinds[1] == "radius":  # pragma: no cover - refused as swept twice
-        raise CaseError([(RADIUS_KEY, _MISSING, "is swept twice")])
+        raise CaseError([Problem(RADIUS_KEY, _MISSING, "is swept twice", CROSS_FIELD)])
     loop = [j for j, k in enumerate(kinds) if k == "case"]
     radius_axis = next((j for j, k in enumerate(kinds) if k == "radius"), None)
     coupling_axis = next((j for j, k in enumerate(kinds) if k == "coupling"), None)

@@ -21,6 +21,7 @@ from .arrays import BoolArray, FloatArray, FloatLike, IntArray, StrArray
 from .case import Case, CaseError, CouplingCase
 from .derived import LOADED, VMAX_MATCH_KMH, Curve, Derived, curve, derive, load_states, speeds_kmh
 from .limits import limit_values
+from .problems import BEYOND_TABLE1, CROSS_FIELD, Problem
 from .units import mm_to_m, tf_cm2_to_kN_m2
 from .validation import check_and_derive
 
@@ -645,7 +646,8 @@ def _refuse_non_finite(case: Case, arrays: Mapping[str, npt.NDArray[Any]], numbe
         where = f"gives a non-finite {name} at V = {float(arrays['speed_kmh'][k, i]):g} km/h in coupling case " \
                 f"({numbers[k]}): outside what the method can compute"
         key = "track.radius_m" if case.contact.profile.is_builtin else "contact.profile.delta_r_mm"
-        raise CaseError([(key, case.get(key) if key == "track.radius_m" else case.contact.profile.name, where)])
+        raise CaseError([Problem(key, case.get(key) if key == "track.radius_m" else case.contact.profile.name, where,
+                                 CROSS_FIELD)])
 
 
 @dataclass(frozen=True)
@@ -683,7 +685,7 @@ def sweep_grid(case: Case, radii_m: FloatLike, speeds_kmh: FloatLike) -> GridRes
     s_mm = np.broadcast_to(at.overwidening_mm, radii.shape)
     if np.any(~np.isfinite(s_mm)):
         bad = radii[~np.isfinite(s_mm)].ravel()[0]
-        raise CaseError([("track.radius_m", float(bad), track.TABLE1_RADIUS_PROBLEM)])
+        raise CaseError([Problem("track.radius_m", float(bad), track.TABLE1_RADIUS_PROBLEM, BEYOND_TABLE1)])
     enabled = [c for c in case.couplings if c.enabled]
     at_r = coupling.loads(case, radii, enabled)  # per radius: the geometry's forces follow R
     with np.errstate(invalid="ignore", divide="ignore"):  # unloaded wheels beyond V_max -> NONE

@@ -23,6 +23,7 @@ import numpy as np
 from . import creep, forces
 from .derived import EMPTY, masses
 from .limits import nadal_limit
+from .problems import CROSS_FIELD, Problem
 from .units import mm_to_m
 
 if TYPE_CHECKING:
@@ -125,20 +126,20 @@ def largest_unloading_kN(case: Case, d: Derived) -> float:
     return (1.0 - MIN_WHEEL_LOAD_SHARE) * d.wheel_load_kN - largest_transfer_kN(case, d)
 
 
-def problems(case: Case, d: Derived) -> list[tuple[str, object, str]]:
+def problems(case: Case, d: Derived) -> list[Problem]:
     """Cross-field problems of an enabled twist (single fields valid); ``d``: one load state."""
     t = case.twist
     if not t.enabled:
         return []
     if t.measured_unloading is not None and twist_per_mille(case) <= 0.0:
-        return [("twist.twist_per_mille", t.twist_per_mille, "must be above 0 with twist.measured_unloading "
-                 "(the twist the unloading was measured at)")]
+        return [Problem("twist.twist_per_mille", t.twist_per_mille, "must be above 0 with twist.measured_unloading "
+                        "(the twist the unloading was measured at)", CROSS_FIELD)]
     dq_t, most = unloading_kN(case), largest_unloading_kN(case, d)
     if dq_t > most:
         key = ("twist.measured_unloading" if t.measured_unloading is not None
                else "twist.twist_per_mille" if t.twist_per_mille is not None else "twist.stiffness_kN_per_mille")
-        return [(key, case.get(key), f"the twist unloads a wheel by dQ_t = {dq_t:.1f} kN; with the curve's load "
-                 f"transfer a wheel of the {d.load_state} wagon (Q0 = {d.wheel_load_kN:.1f} kN) keeps less than "
-                 f"{MIN_WHEEL_LOAD_SHARE:.0%} of Q0 (dQ_t at most {max(most, 0.0):.1f} kN): the wheel lifts, "
-                 "quasi-static curving does not apply")]
+        return [Problem(key, case.get(key), f"the twist unloads a wheel by dQ_t = {dq_t:.1f} kN; with the curve's "
+                        f"load transfer a wheel of the {d.load_state} wagon (Q0 = {d.wheel_load_kN:.1f} kN) keeps "
+                        f"less than {MIN_WHEEL_LOAD_SHARE:.0%} of Q0 (dQ_t at most {max(most, 0.0):.1f} kN): the "
+                        "wheel lifts, quasi-static curving does not apply", CROSS_FIELD)]
     return []

@@ -2,7 +2,8 @@
 (``case.FIELDS``), then the cross-field problems that need the derived values (the load
 transfer, the twisted track's wheel loads, the limits with the flange angle in use, the coupling
 forces at the case's radius), found once and handed on: ``check_and_derive`` gives the derived
-values of a valid case or raises ``CaseError`` with every problem as (key, value, message)."""
+values of a valid case or raises ``CaseError`` with every problem as a ``problems.Problem``
+(key, value, message and its code)."""
 
 from __future__ import annotations
 
@@ -29,18 +30,20 @@ from .case import (
     Track,
     Twist,
     Wagon,
-    check_number,
+    number_problem,
     uses_coupling_geometry,
 )
 from .coupling import COUPLING_MODELS, FORCE_SOURCES, PRESETS
 from .limits import limit_problems
+from .problems import BEYOND_TABLE1, CHOICE, CROSS_FIELD, REQUIRED, SIZE, TYPE, Problem
 from .profile import Profile
 from .profile_pair import is_pair
 from .track import TABLE1_MAX_RADIUS_M, TABLE1_MIN_RADIUS_M
-from .wheelrail import inclination_rad
+from .wheelrail import inclination_problem
 from .wind import DIRECTIONS
 
-#: the advice in the message of a radius beyond Table 1 (the GUI words it as the user acts there)
+#: the advice in the message of a radius beyond Table 1 (code ``problems.BEYOND_TABLE1``; the GUI
+#: words it as the user acts there)
 TABLE1_ADVICE = "give track.overwidening_mm"
 
 #: (section, name, key, spec) of every single field of wagon, track, contact (but the profile),
@@ -59,88 +62,121 @@ _COUPLING_NUMBERS = tuple((name, FIELDS[f"coupling.{name}"])
                           for name in ("compression_mm", "force_kN", "bg_m", "tightening_mm", "train_force_kN"))
 
 
-def validate(case: Case) -> list[tuple[str, object, str]]:
-    """Every problem of a case, as (key, value, message); empty when the case is valid."""
+def validate(case: Case) -> list[Problem]:
+    """Every problem of a case, as ``Problem`` (key, value, message, with its code); empty when
+    the case is valid."""
     return _validate(case)[0]
 
 
-def _validate(case: Case) -> tuple[list[tuple[str, object, str]], derived.Derived | None]:
+def _text_problem(key: str, value: object, max_chars: int) -> Problem | None:
+    """The problem of a name or label ``value`` that must be a non-empty text of at most
+    ``max_chars`` characters (TYPE: no text; REQUIRED: empty; SIZE: too long), or None."""
+    if not isinstance(value, str):
+        return Problem(key, value, "must be a non-empty text", TYPE)
+    if not value.strip():
+        return Problem(key, value, "must be a non-empty text", REQUIRED)
+    if len(value) > max_chars:
+        return Problem(key, value[:20] + "...", f"must be at most {max_chars} characters", SIZE)
+    return None
+
+
+def _radius_problem(p: Problem, limit: float | None, low: float | None) -> Problem:
+    """The range problem of track.radius_m, with the advice where an over-widening given
+    would allow the radius (BEYOND_TABLE1): from 50 m below Table 1, or above it."""
+    value, spec = p.value, FIELDS["track.radius_m"]
+    if p.code != TYPE and isinstance(value, (int, float)):
+        if low is None and RADIUS_MIN_WITH_EXPLICIT_S_M <= value < TABLE1_MIN_RADIUS_M:
+            return p.replace(code=BEYOND_TABLE1, message=p.message + (
+                f" (Table 1 gives the over-widening from {TABLE1_MIN_RADIUS_M:g} m only; for a tighter "
+                f"curve {TABLE1_ADVICE}, then from {RADIUS_MIN_WITH_EXPLICIT_S_M:g} m)"))
+        if limit is None and math.isfinite(value) and spec.maximum is not None and value > spec.maximum:
+            return p.replace(code=BEYOND_TABLE1, message=p.message + (
+                f" (Table 1 gives the over-widening up to {TABLE1_MAX_RADIUS_M:g} m only; for a wider "
+                f"curve {TABLE1_ADVICE}, then up to {RADIUS_MAX_WITH_EXPLICIT_S_M:g} m)"))
+    return p
+
+
+def _choice(key: str, value: object, choices: tuple[str, ...], shown: str | None = None) -> Problem | None:
+    """CHOICE: ``value`` is not one of ``choices`` (``shown``: the message's list, default
+    the choices joined)."""
+    if value in choices:
+        return None
+    return Problem(key, value, "must be one of " + (", ".join(choices) if shown is None else shown), CHOICE)
+
+
+def _validate(case: Case) -> tuple[list[Problem], derived.Derived | None]:
     """(problems, derived values): the cross-field checks need ``derive(case)``, which is done
     once here and handed on (None when a single field is invalid)."""
-    out: list[tuple[str, object, str]] = []
-    if not isinstance(case.name, str) or not case.name.strip():
-        out.append(("name", case.name, "must be a non-empty text"))
-    elif len(case.name) > MAX_NAME_CHARS:
-        out.append(("name", case.name[:20] + "...", f"must be at most {MAX_NAME_CHARS} characters"))
+    out: list[Problem] = []
+    found: Problem | None
+    found = _text_problem("name", case.name, MAX_NAME_CHARS)
+    if found:
+        out.append(found)
     for section, name, key, spec in _SECTION_FIELDS:
         value = getattr(getattr(case, section), name)
         if spec.kind is bool:
             if not isinstance(value, bool):
-                out.append((key, value, "must be true or false"))
+                out.append(Problem(key, value, "must be true or false", TYPE))
             continue
         if key == "track.wind_direction":
-            if value not in DIRECTIONS:
-                out.append((key, value, "must be one of " + ", ".join(DIRECTIONS)))
+            found = _choice(key, value, DIRECTIONS)
+            if found:
+                out.append(found)
             continue
         limit = low = None
         if key == "track.radius_m" and isinstance(case.track.overwidening_mm, (int, float)):
             limit, low = RADIUS_MAX_WITH_EXPLICIT_S_M, RADIUS_MIN_WITH_EXPLICIT_S_M
-        msg = check_number(spec, value, limit, low)
-        if msg:
-            if key == "track.radius_m" and low is None and isinstance(value, (int, float)) \
-                    and RADIUS_MIN_WITH_EXPLICIT_S_M <= value < TABLE1_MIN_RADIUS_M:
-                msg += (f" (Table 1 gives the over-widening from {TABLE1_MIN_RADIUS_M:g} m only; for a tighter "
-                        f"curve {TABLE1_ADVICE}, then from {RADIUS_MIN_WITH_EXPLICIT_S_M:g} m)")
-            if key == "track.radius_m" and limit is None and isinstance(value, (int, float)) \
-                    and math.isfinite(value) and spec.maximum is not None and value > spec.maximum:
-                msg += (f" (Table 1 gives the over-widening up to {TABLE1_MAX_RADIUS_M:g} m only; for a wider "
-                        f"curve {TABLE1_ADVICE}, then up to {RADIUS_MAX_WITH_EXPLICIT_S_M:g} m)")
-            out.append((key, value, msg))
+        found = number_problem(key, spec, value, limit, low)
+        if found:
+            out.append(_radius_problem(found, limit, low) if key == "track.radius_m" else found)
     prof = case.contact.profile
     if is_pair(prof):
         out.extend(_setup_problems(case.contact.profile_setup))
     elif isinstance(prof, Profile):
         out.extend(prof.problems())
     else:
-        out.append((profile_pair.PREFIX, type(prof).__name__, "must be a table of points or a wheel/rail pair"))
+        out.append(Problem(profile_pair.PREFIX, type(prof).__name__, "must be a table of points or a wheel/rail pair",
+                           TYPE))
     out.extend(_buffer_problems(case.coupling_geometry))
     m = case.method
     if m.variant not in ("paper", "consistent", "custom"):
-        out.append(("method.variant", m.variant, "must be 'paper', 'consistent' or 'custom'"))
+        out.append(Problem("method.variant", m.variant, "must be 'paper', 'consistent' or 'custom'", CHOICE))
     for name, value in m.switches.items():
         if not isinstance(value, bool):
-            out.append((f"method.{name}", value, "must be true or false"))
-    if m.coupling_model not in COUPLING_MODELS:
-        out.append(("method.coupling_model", m.coupling_model,
-                    "must be one of " + ", ".join(repr(x) for x in COUPLING_MODELS)))
+            out.append(Problem(f"method.{name}", value, "must be true or false", TYPE))
+    found = _choice("method.coupling_model", m.coupling_model, COUPLING_MODELS,
+                    ", ".join(repr(x) for x in COUPLING_MODELS))
+    if found:
+        out.append(found)
     if not isinstance(case.couplings, tuple) or not case.couplings:
-        out.append(("coupling", _MISSING, "needs at least one coupling case"))
+        out.append(Problem("coupling", _MISSING, "needs at least one coupling case", REQUIRED))
     elif len(case.couplings) > MAX_COUPLING_CASES:
-        out.append(("coupling", len(case.couplings), f"at most {MAX_COUPLING_CASES} coupling cases"))
+        out.append(Problem("coupling", len(case.couplings), f"at most {MAX_COUPLING_CASES} coupling cases", SIZE))
     else:
         for i, c in enumerate(case.couplings, 1):
             pre = f"coupling[{i}]"
-            if not isinstance(c.label, str) or not c.label.strip():
-                out.append((f"{pre}.label", c.label, "must be a non-empty text"))
-            elif len(c.label) > MAX_LABEL_CHARS:
-                out.append((f"{pre}.label", c.label[:20] + "...", f"must be at most {MAX_LABEL_CHARS} characters"))
+            found = _text_problem(f"{pre}.label", c.label, MAX_LABEL_CHARS)
+            if found:
+                out.append(found)
             if not isinstance(c.enabled, bool):
-                out.append((f"{pre}.enabled", c.enabled, "must be true or false"))
-            if c.preset not in _PRESET_CHOICES:
-                out.append((f"{pre}.preset", c.preset, "must be one of " + ", ".join(_PRESET_CHOICES)))
+                out.append(Problem(f"{pre}.enabled", c.enabled, "must be true or false", TYPE))
+            found = _choice(f"{pre}.preset", c.preset, _PRESET_CHOICES)
+            if found:
+                out.append(found)
             for name, spec in _COUPLING_NUMBERS:
-                msg = check_number(spec, getattr(c, name))
-                if msg:
-                    out.append((f"{pre}.{name}", getattr(c, name), msg))
+                found = number_problem(f"{pre}.{name}", spec, getattr(c, name))
+                if found:
+                    out.append(found)
             if c.force_from not in FORCE_SOURCES:
-                out.append((f"{pre}.force_from", c.force_from,
-                            "must be one of " + ", ".join(repr(x) for x in FORCE_SOURCES)))
+                out.append(Problem(f"{pre}.force_from", c.force_from,
+                                   "must be one of " + ", ".join(repr(x) for x in FORCE_SOURCES), CHOICE))
             elif c.force_from == "entered" and c.bg_m is None:
-                out.append((f"{pre}.bg_m", _MISSING, "needs a value with force_from = 'entered' (the "
-                            "geometric lever needs force_from = 'geometry')"))
-            if c.tightening not in _cg.TIGHTENING_LEVELS:
-                out.append((f"{pre}.tightening", c.tightening,
-                            "must be one of " + ", ".join(repr(x) for x in _cg.TIGHTENING_LEVELS)))
+                out.append(Problem(f"{pre}.bg_m", _MISSING, "needs a value with force_from = 'entered' (the "
+                                   "geometric lever needs force_from = 'geometry')", REQUIRED))
+            found = _choice(f"{pre}.tightening", c.tightening, _cg.TIGHTENING_LEVELS,
+                            ", ".join(repr(x) for x in _cg.TIGHTENING_LEVELS))
+            if found:
+                out.append(found)
     if not out:  # the pair's geometry, once its set-up and r0 are valid (cached)
         out.extend(profile_pair.problems(case))
     if out:
@@ -148,8 +184,9 @@ def _validate(case: Case) -> tuple[list[tuple[str, object, str]], derived.Derive
     # cross-field checks, only on a case whose single fields are valid
     w = case.wagon
     if 2 * w.axle_mass_t >= w.tare_t:
-        out.append(("wagon.axle_mass_t", w.axle_mass_t,
-                    f"two wheelsets ({2 * w.axle_mass_t:g} t) must weigh less than the tare ({w.tare_t:g} t)"))
+        out.append(Problem("wagon.axle_mass_t", w.axle_mass_t,
+                           f"two wheelsets ({2 * w.axle_mass_t:g} t) must weigh less than the tare ({w.tare_t:g} t)",
+                           CROSS_FIELD))
     out.extend(_coupling_problems(case))
     if out:
         return out, None
@@ -169,21 +206,21 @@ def _validate(case: Case) -> tuple[list[tuple[str, object, str]], derived.Derive
     return out, d
 
 
-def _buffer_problems(g: CouplingGeometryInputs) -> list[tuple[str, object, str]]:
+def _buffer_problems(g: CouplingGeometryInputs) -> list[Problem]:
     """The buffer characteristic's own problems (its points against the buffer stroke)."""
     if not isinstance(g.buffer, _cg.BufferCharacteristic):
-        return [("coupling_geometry.buffer", g.buffer, "must be a buffer characteristic by points")]
+        return [Problem("coupling_geometry.buffer", g.buffer, "must be a buffer characteristic by points", TYPE)]
     stroke = g.buffer_stroke_mm
     ok = isinstance(stroke, (int, float)) and not isinstance(stroke, bool) and math.isfinite(stroke)
     return g.buffer.problems("coupling_geometry.buffer", stroke if ok else None)
 
 
-def _coupling_problems(case: Case) -> list[tuple[str, object, str]]:
+def _coupling_problems(case: Case) -> list[Problem]:
     """Cross-field problems of the coupling geometry and the coupling cases' tightening (single
     fields valid): the geometry only where it is used (``uses_coupling_geometry``), so that a
     case with entered forces only loads as before whatever its [coupling_geometry] holds."""
     g = _coupling.geometry_of(case)
-    out: list[tuple[str, object, str]] = []
+    out: list[Problem] = []
     for i, c in enumerate(case.couplings, 1):
         out.extend(p for p in _cg.coupling_case_problems(c.tightening, c.tightening_mm, g, c.train_force_kN,
                                                           prefix=f"coupling[{i}]")
@@ -193,40 +230,36 @@ def _coupling_problems(case: Case) -> list[tuple[str, object, str]]:
     return out
 
 
-def _coupling_state_problems(case: Case, loads: _coupling.CouplingLoads) -> list[tuple[str, object, str]]:
+def _coupling_state_problems(case: Case, loads: _coupling.CouplingLoads) -> list[Problem]:
     """Enabled geometry cases whose buffers would go solid at the case's radius (CG8)."""
-    out: list[tuple[str, object, str]] = []
+    out: list[Problem] = []
     if loads.state is None:
         return out
     stroke = case.coupling_geometry.buffer.max_stroke_mm
     for i, c in enumerate(case.couplings):
         if c.enabled and c.force_from == "geometry" and bool(loads.state.blocked[i]):
-            out.append((f"coupling[{i + 1}].tightening", c.tightening,
-                        f"at R = {case.track.radius_m:g} m the inner buffers would be compressed by "
-                        f"{float(loads.state.inner_compression_mm[i]):.1f} mm, beyond the end of the buffer "
-                        f"characteristic ({stroke:g} mm, coupling_geometry.buffer): the buffers go solid, the "
-                        "coupling geometry gives no force; tighten less or enter F_TLC (force_from = 'entered')"))
+            out.append(Problem(f"coupling[{i + 1}].tightening", c.tightening,
+                               f"at R = {case.track.radius_m:g} m the inner buffers would be compressed by "
+                               f"{float(loads.state.inner_compression_mm[i]):.1f} mm, beyond the end of the buffer "
+                               f"characteristic ({stroke:g} mm, coupling_geometry.buffer): the buffers go solid, the "
+                               "coupling geometry gives no force; tighten less or enter F_TLC (force_from = "
+                               "'entered')", CROSS_FIELD))
     return out
 
 
-def _setup_problems(setup: ProfileSetup) -> list[tuple[str, object, str]]:
+def _setup_problems(setup: ProfileSetup) -> list[Problem]:
     """The set-up of a wheel/rail pair: the numbers in their ranges, the inclination one the
     contact geometry knows, the flange backs inside the gauge (wheelrail.ContactSetup)."""
-    out = []
+    out: list[Problem] = []
     for name, key, spec in _SETUP_FIELDS:
         value = getattr(setup, name)
-        if spec.kind is str:
-            try:
-                inclination_rad(value)
-            except ValueError as exc:
-                out.append((key, value, str(exc)))
-            continue
-        msg = check_number(spec, value)
-        if msg:
-            out.append((key, value, msg))
+        found = inclination_problem(key, value) if spec.kind is str else number_problem(key, spec, value)
+        if found:
+            out.append(found)
     if not out and setup.flange_back_mm >= setup.gauge_mm:
-        out.append((f"{profile_pair.PREFIX}.flange_back_mm", setup.flange_back_mm,
-                    f"must be less than the gauge contact.profile.gauge_mm = {setup.gauge_mm:g} mm"))
+        out.append(Problem(f"{profile_pair.PREFIX}.flange_back_mm", setup.flange_back_mm,
+                           f"must be less than the gauge contact.profile.gauge_mm = {setup.gauge_mm:g} mm",
+                           CROSS_FIELD))
     return out
 
 

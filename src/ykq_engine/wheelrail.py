@@ -43,6 +43,7 @@ import numpy as np
 
 from .arrays import BoolArray, FloatArray, FloatLike
 from .contact_search import FINE_PER_NODE, FINE_STEP_MM, RAIL_STEP_MM, WHEEL_STEP_MM, search
+from .problems import CHOICE, CROSS_FIELD, RANGE, TYPE, Problem
 from .profile import Profile
 from .profile_checks import MAX_COORDINATE_MM, MAX_POINTS, ProfileFileError
 from .profile_files import MIN_POINTS, RAIL, WHEEL, ProfilePoints
@@ -83,9 +84,9 @@ class ContactSetup:
     flange_contact_angle_deg: float = 30.0  # a contact this steep or steeper is on the flange
     roll: bool = True                   # False: wheelset kept level, each wheel lowered alone
 
-    def problems(self, prefix: str = "contact.geometry") -> list[tuple[str, object, str]]:
-        """Validation problems as (key, value, message) triples."""
-        out = []
+    def problems(self, prefix: str = "contact.geometry") -> list[Problem]:
+        """Validation problems as ``Problem`` (key, value, message, with its code)."""
+        out: list[Problem] = []
         ranges = (("gauge_mm", 900.0, 1700.0), ("overwidening_mm", 0.0, 40.0),
                   ("flange_back_mm", 850.0, 1650.0), ("nominal_radius_mm", 150.0, 700.0),
                   ("measuring_plane_mm", 30.0, 100.0), ("gauge_height_mm", 5.0, 20.0),
@@ -93,19 +94,28 @@ class ContactSetup:
         for name, lo, hi in ranges:
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                out.append((f"{prefix}.{name}", v, "must be a number"))
+                out.append(Problem(f"{prefix}.{name}", v, "must be a number", TYPE))
             elif not lo <= v <= hi:
-                out.append((f"{prefix}.{name}", v, f"must be between {lo:g} and {hi:g}"))
-        try:
-            inclination_rad(self.rail_inclination)
-        except ValueError as exc:
-            out.append((f"{prefix}.rail_inclination", self.rail_inclination, str(exc)))
+                out.append(Problem(f"{prefix}.{name}", v, f"must be between {lo:g} and {hi:g}", RANGE))
+        found = inclination_problem(f"{prefix}.rail_inclination", self.rail_inclination)
+        if found:
+            out.append(found)
         if not isinstance(self.roll, bool):
-            out.append((f"{prefix}.roll", self.roll, "must be true or false"))
+            out.append(Problem(f"{prefix}.roll", self.roll, "must be true or false", TYPE))
         if not out and self.flange_back_mm >= self.gauge_mm:
-            out.append((f"{prefix}.flange_back_mm", self.flange_back_mm,
-                        f"must be less than the gauge ({self.gauge_mm:g} mm)"))
+            out.append(Problem(f"{prefix}.flange_back_mm", self.flange_back_mm,
+                               f"must be less than the gauge ({self.gauge_mm:g} mm)", CROSS_FIELD))
         return out
+
+
+def inclination_problem(key: str, text: object) -> Problem | None:
+    """The problem of a rail inclination ``inclination_rad`` refuses (TYPE: no text; CHOICE: a
+    text it does not know), or None."""
+    try:
+        inclination_rad(text)
+    except ValueError as exc:
+        return Problem(key, text, str(exc), CHOICE if isinstance(text, str) else TYPE)
+    return None
 
 
 def inclination_rad(text: object) -> float | None:
