@@ -239,7 +239,7 @@ class CaseForms(QTabWidget):
         if not keys and not self._marked:
             return
         self._marked = bool(keys)
-        table1 = [p for p in problems if L.beyond_table1(str(p[0]), p[2])]
+        table1 = [p for p in problems if L.beyond_table1(p)]
         if table1:
             keys.append("track.overwidening_mm.auto")  # the box to untick
         for w in self.field_widgets():
@@ -253,14 +253,14 @@ class CaseForms(QTabWidget):
         messages: dict[str, list[str]] = {}
         # a panel or a coupling row -> its problems without a row
         elsewhere: dict[Panel | CouplingRow, list[str]] = {}
-        for key, value, message in problems:
-            key = str(key)
+        for p in problems:
+            key = str(p[0])
             if key in self.problem_rows:
-                messages.setdefault(key, []).append(L.field_message(key, value, message))
+                messages.setdefault(key, []).append(L.field_message(p))
                 continue
             holder = self._holder_of(key)
             if holder is not None:
-                elsewhere.setdefault(holder, []).append(L.problem_text(key, value, message))
+                elsewhere.setdefault(holder, []).append(L.problem_text(p))
         if table1:
             messages.setdefault("track.overwidening_mm", []).append(L.TABLE1_HINT)
         for key, (form, label) in self.problem_rows.items():
@@ -272,7 +272,7 @@ class CaseForms(QTabWidget):
                                                *self.coupling.rows]
         for holder in holders:
             holder.show_problems(elsewhere.get(holder, []))
-        reasons = [L.problem_text(*p) for p in problems]
+        reasons = [L.problem_text(p) for p in problems]
         for labels in self.derived_labels.values():
             for lab in labels:
                 lab.explain_unknown(reasons)

@@ -16,6 +16,7 @@ from ykq_engine.case import (
     spec_key,
 )
 from ykq_engine.input_labels import LABELS
+from ykq_engine.problems import BEYOND_TABLE1, TYPE, as_problem
 from ykq_engine.safe_text import shorten, single_line
 from ykq_engine.track import TABLE1_MAX_RADIUS_M, TABLE1_MIN_RADIUS_M
 from ykq_engine.validation import TABLE1_ADVICE
@@ -111,18 +112,22 @@ TABLE1_HINT = (f"Untick \u201c{RULE_TEXT['track.overwidening_mm']}\u201d and ent
                f"{RADIUS_MIN_WITH_EXPLICIT_S_M:g} up to {RADIUS_MAX_WITH_EXPLICIT_S_M:g} m")
 
 
-def beyond_table1(key: str, message: str) -> bool:
-    """The problem of a radius that only an explicit over-widening allows."""
-    return key == "track.radius_m" and TABLE1_ADVICE in str(message)
+def beyond_table1(problem) -> bool:
+    """The problem (a ``ykq_engine.Problem``, or a plain (key, value, message) tuple: never)
+    of a radius that only an explicit over-widening allows: its code, not its words."""
+    p = as_problem(problem)
+    return str(p.key) == "track.radius_m" and p.code == BEYOND_TABLE1
 
 
-def problem_text(key: str, value, message: str) -> str:
+def problem_text(problem) -> str:
     """One problem as the GUI lists it: the engine's line (``format_problem``) on one line, the
     value at most ``safe_text.ECHO_CHARS`` characters, with the advice worded as the user acts
     in the GUI (untick "from Table 1", not a case-file key)."""
-    if beyond_table1(key, message):
+    key, value, message = problem
+    message = str(message)
+    if beyond_table1(problem):
         message = message.replace(TABLE1_ADVICE, _TABLE1_ACTION)
-    return single_line(format_problem(shorten(str(key)), _Shown(value), str(message)))
+    return single_line(format_problem(shorten(str(key)), _Shown(value), message))
 
 
 class _Shown:
@@ -140,18 +145,20 @@ class _Shown:
         return self.text
 
 
-def field_message(key: str, value, message: str) -> str:
+def field_message(problem) -> str:
     """The problem as shown beside its field (which shows the value): the engine's message, and
-    the range when the message does not give it (a text that is no number)."""
-    if beyond_table1(key, message) and isinstance(value, (int, float)) and value < TABLE1_MIN_RADIUS_M:
+    the range when the message does not give it (a value that is no number: code TYPE)."""
+    p = as_problem(problem)
+    key, value = str(p.key), p.value
+    if beyond_table1(p) and isinstance(value, (int, float)) and value < TABLE1_MIN_RADIUS_M:
         return (f"Below Table 1, which gives the over-widening S from {TABLE1_MIN_RADIUS_M:g} m: "
                 f"see {LABELS['track.overwidening_mm']} below")
-    if beyond_table1(key, message):
+    if beyond_table1(p):
         return (f"Beyond Table 1, which gives the over-widening S up to {TABLE1_MAX_RADIUS_M:g} m: "
                 f"see {LABELS['track.overwidening_mm']} below")
-    text = single_line(str(message))
+    text = single_line(str(p.message))
     spec = FIELDS.get(spec_key(key))  # a key of a table's points, a profile pair: no FIELDS entry
-    if spec is not None and spec.minimum is not None and "between" not in text and text.startswith("must be a"):
+    if spec is not None and spec.minimum is not None and p.code == TYPE:
         unit = f" {nice_unit(spec.unit)}" if spec.unit not in ("", "-") else ""
         text += f" between {MINIMA.get(spec.key, spec.minimum):g} and {MAXIMA.get(spec.key, spec.maximum):g}{unit}"
     return text[:1].upper() + text[1:]  # the value itself is in the field

@@ -243,7 +243,7 @@ class MainWindow(QMainWindow):
                 + (f" \u2014 verdict: {verdict_word(verdict.verdict)}" if verdict is not None else ""))
             return
         self._unknown_derived(case, self.problems)
-        lines = [problem_text(*p) for p in self.problems] if self.problems else [error or "unknown error"]
+        lines = [problem_text(p) for p in self.problems] if self.problems else [error or "unknown error"]
         self.forms.mark_problems(self.problems)
         self.problems_label.setText("\n".join(lines))
         self.problems_label.show()

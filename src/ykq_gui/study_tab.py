@@ -48,9 +48,11 @@ from ykq_engine.study import (
     RADIUS_KEY,
     StudyResult,
     default_range,
+    end_problems,
     inert_reason,
     limit_lines,
     numeric_keys,
+    part_problem,
     settings_problems,
     settings_study,
 )
@@ -594,9 +596,15 @@ class StudyTab(QWidget):
         self.finished.emit()
 
     def _refused(self, problems) -> None:
-        key = self.case.study.key if self.case is not None else None
+        """Mark the settings the refusal names: study.start / stop, and the swept input's own
+        start and stop (``end_problems``: which end a problem is about, not read from its words)."""
+        case = self.case
+        ends = []
+        if case is not None and not settings_problems(case):  # a key that can be swept, numbers
+            ends = [(part, part_problem(part, p)) for part, p in end_problems(case, settings_study(case).axes[0])]
         for w, end in ((self.start, "start"), (self.stop, "stop")):
-            bad = [m for k, _v, m in problems if k == w.objectName() or (k == key and str(m).startswith(end))]
+            bad = [m for k, _v, m in problems if k == w.objectName()]
+            bad += [p.message for part, p in ends if part == end and p in problems]
             if bad:
                 self._mark(w, bad[0])
         self._show_status("Study refused: " + "; ".join(format_problem(*p) for p in problems)

@@ -3,9 +3,13 @@ bar's summary after a passing message, derived values of a refused input."""
 
 from pathlib import Path
 
-from PySide6.QtWidgets import QLineEdit
+from PySide6.QtWidgets import QCheckBox, QLineEdit
 
 import ykq_engine
+from ykq_engine import problems
+from ykq_engine.track import TABLE1_RADIUS_PROBLEM
+from ykq_engine.validation import TABLE1_ADVICE
+from ykq_gui import labels as L
 from ykq_gui.fields import UNKNOWN
 
 from .helpers import type_value, widget
@@ -58,6 +62,30 @@ def test_a_refused_radius_shows_no_vmax(window, qtbot):
     assert window.forms.optionals["track.cant_mm"].spin.text() == UNKNOWN  # eq. (1) of a refused R: none
     type_value(qtbot, window, "track.radius_m", 150)
     assert vmax.text() == "V_max = 42.186 km/h"
+
+
+def test_the_table_1_advice_at_90_m_comes_from_the_problems_code(window, qtbot):
+    """R = 90 m with S from Table 1: the engine's problem has the code BEYOND_TABLE1, and the
+    form says what to do (below the radius, at the over-widening, its "from Table 1" box marked,
+    the list saying to untick it) from that code, not from the message's words."""
+    type_value(qtbot, window, "track.radius_m", 90)
+    (p,) = window.problems
+    assert p.key == "track.radius_m" and p.value == 90.0 and p.code == problems.BEYOND_TABLE1
+    assert widget(window, "track.radius_m.problem").text() == \
+        "Below Table 1, which gives the over-widening S from 100 m: see Over-widening S below"
+    assert widget(window, "track.overwidening_mm.problem").text() == L.TABLE1_HINT
+    assert widget(window, "track.overwidening_mm.auto", QCheckBox).property("invalid") is True
+    assert "untick \u201cfrom Table 1\u201d" in window.problems_label.text()
+    assert TABLE1_ADVICE not in window.problems_label.text()  # worded as the user acts in the window
+    # the code decides: the same words without it are another problem, the code without them is one
+    assert not L.beyond_table1(tuple(p)) and L.beyond_table1(p)
+    assert L.beyond_table1(problems.Problem("track.radius_m", 400.0, TABLE1_RADIUS_PROBLEM, problems.BEYOND_TABLE1))
+    window.forms.mark_problems([tuple(p)])
+    assert widget(window, "track.overwidening_mm.problem").text() == ""
+    window.forms.mark_problems(window.problems)
+    assert widget(window, "track.overwidening_mm.problem").text() == L.TABLE1_HINT
+    type_value(qtbot, window, "track.radius_m", 150)
+    assert not window.problems and widget(window, "track.radius_m.problem").text() == ""
 
 
 def test_a_60_m_siding_once_the_over_widening_is_given(window, qtbot):

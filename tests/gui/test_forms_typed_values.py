@@ -118,7 +118,7 @@ def test_a_problem_without_a_field_row_is_shown_on_its_panel(window, hook, key, 
     """labels.field_message raised KeyError for keys that are not FIELDS (the buffer
     characteristic's points, the wheel/rail pair), so the problem was never shown."""
     message = "must rise strictly" if "buffer" in key else "has no flange contact within 0..15 mm"
-    assert L.field_message(key, 3.0, message) == message[:1].upper() + message[1:]
+    assert L.field_message((key, 3.0, message)) == message[:1].upper() + message[1:]
     window.forms.mark_problems([(key, 3.0, message)])
     label = window.findChild(type(window.problems_label), f"panel.{panel}.problems")
     assert label is not None and not label.isHidden()
@@ -138,9 +138,9 @@ def test_a_coupling_case_problem_is_shown_in_its_row(window, hook):
 
 def test_a_long_value_is_shown_shortened(shown_window):
     text = "x" * 100_000
-    line = L.problem_text("track.wind_direction", text, "must be one of worst, exterior")
+    line = L.problem_text(("track.wind_direction", text, "must be one of worst, exterior"))
     assert len(line) < 200 and line.startswith("track.wind_direction = 'xxxx") and "(100002 characters)" in line
-    assert L.problem_text("track.radius_m", 99.0, "must be between 100 and 350 m") == \
+    assert L.problem_text(("track.radius_m", 99.0, "must be between 100 and 350 m")) == \
         "track.radius_m = 99: must be between 100 and 350 m"
 
 
