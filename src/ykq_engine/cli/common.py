@@ -22,6 +22,7 @@ from ..case import _MISSING, Case, CaseError, show_value
 from ..io.atomic import StrPath, WriteError, check_target, shown_path, write_atomic
 from ..io.casefile import read_case
 from ..io.safe_text import ECHO_PATH_CHARS, shorten, single_line, terminal
+from ..problems import Problem
 
 #: besides a run's size (``cli.study.MAX_STUDY_WORK`` and the other limits): what an equilibrium
 #: costs depends on the case too (a wheelbase of 2 m: 25-70 times what one of 9 m does), so the
@@ -230,7 +231,7 @@ def _print_problems(exc: CaseError) -> None:
 class _FileCaseError(CaseError):
     """Problems of a case file: each line is printed after the file's name."""
 
-    def __init__(self, path: str, problems: list[tuple[str, object, str]]):
+    def __init__(self, path: str, problems: Iterable[Problem | tuple[str, object, str]]):
         super().__init__(problems)
         self.path = path
 

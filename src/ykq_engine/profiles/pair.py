@@ -40,6 +40,7 @@ from typing import TYPE_CHECKING, Any, TypeGuard, cast
 import numpy as np
 
 from ..arrays import FloatArray
+from ..problems import CROSS_FIELD, Problem
 from ..units import m_to_mm
 from . import contact_geometry
 from .delta_r import Profile
@@ -243,7 +244,7 @@ def delta_r_table(case: Case) -> Profile:
     return cast(Profile, case.contact.profile) if g is None else g.delta_r
 
 
-def problems(case: Case) -> list[tuple[str, object, str]]:
+def problems(case: Case) -> list[Problem]:
     """Problems of a pair that prevent its geometry (the single fields of the case valid):
     keyed contact.profile.wheel / .rail when one profile is to blame, else contact.profile."""
     p = case.contact.profile
@@ -256,8 +257,8 @@ def problems(case: Case) -> list[tuple[str, object, str]]:
         for kind, key in ((WHEEL, WHEEL_KEY), (RAIL, RAIL_KEY)):
             ref = p.ref(kind)
             if msg.startswith(f"{ref.points.source}:") or msg.startswith(f"{ref.points.name}:"):
-                return [(key, ref.spec, msg)]
-        return [(PREFIX, p.name, msg)]
+                return [Problem(key, ref.spec, msg, CROSS_FIELD)]
+        return [Problem(PREFIX, p.name, msg, CROSS_FIELD)]
     return []
 
 
