@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from case_helpers import paper_masses
-from hypothesis import HealthCheck, assume, given, settings, strategies as st
+from hypothesis import HealthCheck, assume, example, given, settings, strategies as st
 
 import ykq_engine
 from ykq_engine import assessment, equilibrium, forces, sweeping as sweep_mod, wheel_forces
@@ -161,8 +161,22 @@ def cases(draw, variants=("paper", "consistent")):
     return case
 
 
+def _two_free_roots():
+    """The consistent variant at R = 145.5 m, a = 4 m, case (2) at 146 kN with BG = 0.7 m (the
+    others without moment; ``set_coupling`` counts from 0): at 41 km/h the free
+    edge has a second stable root beside the paper's free position (both free, both
+    admissible, 0.56 mm apart in p past a jump of the residual), so the position is "several"
+    although one configuration is admissible."""
+    case = base("consistent").set("track.radius_m", 145.5).set("wagon.pitch_m", 4.0)
+    case = case.set("wagon.wheel_load_t", 9.0234375).set("wagon.tare_t", 14.09375)
+    case = case.set_coupling(1, force_kN=146.0, bg_m=0.7).set_coupling(2, force_kN=0.0)
+    case = case.set_coupling(3, force_kN=0.0, bg_m=0.0)
+    return case.set("speed.first_kmh", 0.0).set("speed.step_kmh", 1.0)
+
+
 @SETTINGS
 @given(case=cases())
+@example(case=_two_free_roots())
 def test_paper_positions_unchanged_where_admissible(case):
     case = case.set("track.wind_direction", "with_F_cn")
     eq, ev, _, _ = solved(case)
@@ -171,9 +185,31 @@ def test_paper_positions_unchanged_where_admissible(case):
     assert np.all(eq.configuration[ok] == pos[ok])
     for got, ref in ((eq.polar_distance_m, p), (eq.P1_kN, p1), (eq.P2_kN, p2)):
         np.testing.assert_array_equal(got[ok], ref[ok])  # bit-identical
-    # where the paper's position is the only admissible state, it is the position
-    single = ok & (eq.admissible_mask == (1 << pos))
+    # where the paper's position is the only admissible state, it is the position; a second
+    # root of the same configuration (an edge's other stable root, ``eq.alternatives``) is a
+    # second state although it sets no other bit of the mask
+    other_root = np.zeros(pos.shape, bool)
+    for alt in eq.alternatives:
+        other_root |= alt.where
+    single = ok & (eq.admissible_mask == (1 << pos)) & ~other_root
     assert np.all(eq.position[single] == pos[single]) and np.all(eq.admissible[single])
+    assert np.all(eq.position[ok & other_root] == equilibrium.SEVERAL)
+
+
+def test_a_second_free_root_makes_the_position_several():
+    """The example above by its numbers: case (2) at 41 km/h has two free positions."""
+    eq, ev, _, _ = solved(_two_free_roots().set("track.wind_direction", "with_F_cn"))
+    k = 41
+    assert eq.configuration[1, k] == equilibrium.FREE and eq.position[1, k] == equilibrium.SEVERAL
+    assert eq.admissible_mask[1, k] == 1 << equilibrium.FREE
+    (alt,) = [a for a in eq.alternatives if a.where[1, k]]
+    assert alt.configuration == equilibrium.FREE
+    assert eq.P1_kN[1, k] == pytest.approx(-24.0505, abs=1e-4)
+    assert alt.P2_kN[0] == 0.0 and alt.P1_kN[0] < 0.0  # free: P2 = 0, axle 1 on the exterior rail
+    # a different root, not the same one twice: 0.56 mm further along p (axle 2 0.0154 mm further
+    # in), past an upward jump of the residual (g goes from -0.035 to +0.015 kN m at p = 3.14581 m)
+    assert eq.y_c2_mm[1, k] - alt.y_c2_mm[0] == pytest.approx(0.0154, abs=2e-4)
+    assert alt.P1_kN[0] == pytest.approx(eq.P1_kN[1, k], abs=2e-3)
 
 
 # --------------------------------------------------------------------------------------------
