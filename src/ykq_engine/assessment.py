@@ -21,7 +21,7 @@ import numpy as np
 from . import twist, twist_limit
 from .columns import QUANTITIES
 from .derived import mass_notes
-from .limits import limit_values, radius_note
+from .limits import limit_values, radius_note, within_radius_rule, yq_limit_rule
 from .sweeping import VERDICT_STEP_KMH
 from .wind import key_is_inert
 
@@ -116,6 +116,16 @@ class Verdict:
     flange_angle_source: str = "limits.flange_angle_deg"
     #: the twisted-track load case where twist.enabled (``TwistSummary``), else None
     twist: TwistSummary | None = None
+
+    @property
+    def within_radius_rule(self) -> bool:
+        """The curve is in EN 14363's range of the Y/Q limit (``limits.within_radius_rule``)."""
+        return within_radius_rule(self.radius_m)
+
+    @property
+    def yq_limit_rule(self) -> str:
+        """The Y/Q limit's radius rule as its limits line says it (``limits.yq_limit_rule``)."""
+        return yq_limit_rule(self.radius_m)
 
     @property
     def twist_governs(self) -> bool:

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
+from .columns import format_compact
 from .problems import CROSS_FIELD, Problem
 
 if TYPE_CHECKING:
@@ -63,9 +64,31 @@ def limit_values(case: Case, derived: Derived) -> tuple[float, float, float]:
             prudhomme_limit_kN(lim.prudhomme_alpha, derived.wheel_load_kN))
 
 
+def within_radius_rule(radius_m: float) -> bool:
+    """The radius is in the range EN 14363 gives its Y/Q limit for (R >= EN14363_MIN_RADIUS_M)."""
+    return radius_m >= EN14363_MIN_RADIUS_M
+
+
+def yq_limit_rule(radius_m: float) -> str:
+    """The Y/Q limit's radius rule as the limits line beside its value says it: the rule, and
+    below its radius that the limit is applied as given."""
+    if within_radius_rule(radius_m):
+        return EN14363_RULE
+    return f"{EN14363_RULE}; applied as given at R = {format_compact(radius_m, 3)} m"
+
+
+def within_radius_note(radius_m: float) -> str | None:
+    """The note of a radius within the rule (a report lists it beside the verdict's notes, which
+    say the rule only where the radius is below it: ``radius_note``)."""
+    if not within_radius_rule(radius_m):
+        return None
+    return (f"R = {format_compact(radius_m, 3)} m is within the EN 14363 range of the Y/Q limit "
+            f"(R \u2265 {EN14363_MIN_RADIUS_M:g} m)")
+
+
 def radius_note(case: Case) -> str | None:
     """The EN 14363 radius rule of the Y/Q limit, where the case's radius is below it."""
-    if case.track.radius_m < EN14363_MIN_RADIUS_M:
+    if not within_radius_rule(case.track.radius_m):
         return (f"EN 14363 gives the Y/Q limit 0.8 for curves of R >= {EN14363_MIN_RADIUS_M:g} m only; at "
                 f"R = {case.track.radius_m:g} m limits.yq_limit = {case.limits.yq_limit:g} is applied as given "
                 "(Nadal's limit is the physical one here)")

@@ -53,7 +53,7 @@ from PySide6.QtWidgets import QApplication
 from ykq_engine import FIELDS, __version__, columns
 from ykq_engine.assessment import NOT_ASSESSABLE, PASS, TWIST_CHECKS, TWIST_UNLOADING, TWIST_YQ, assess
 from ykq_engine.io.atomic import check_target, write_atomic
-from ykq_engine.limits import EN14363_MIN_RADIUS_M
+from ykq_engine.limits import within_radius_note
 from ykq_engine.sweeping import VERDICT_STEP_KMH
 
 from .pdf_html import (
@@ -302,9 +302,9 @@ def verdict_html(result, verdict) -> str:
         out.append(twist_html(verdict))
     out.append("<h3>Notes</h3>")
     notes = list(verdict.notes)
-    if case.track.radius_m >= EN14363_MIN_RADIUS_M:
-        notes.append(f"R = {columns.format_compact(case.track.radius_m, 3)} m is within the EN 14363 range of the "
-                     f"Y/Q limit (R \u2265 {EN14363_MIN_RADIUS_M:g} m)")
+    within = within_radius_note(verdict.radius_m)
+    if within:
+        notes.append(within)
     if not any(c.n_several for c in verdict.cases):
         notes.append("one admissible contact state at every speed assessed")
     out.append("<ul>" + "".join(f"<li>{esc(n)}</li>" for n in notes) + "</ul>")

@@ -17,7 +17,7 @@ from PySide6.QtWidgets import (
 )
 
 from ykq_engine import columns
-from ykq_engine.limits import EN14363_MIN_RADIUS_M, EN14363_RULE
+from ykq_engine.limits import EN14363_RULE
 
 from .plot_parts import (
     BAD_COLOUR,
@@ -340,8 +340,7 @@ class SpeedPlot(pg.PlotWidget):
         if verdict is None:
             from ykq_engine import assess
             verdict = assess(result)
-        radius = result.case.track.radius_m
-        where = "" if radius >= EN14363_MIN_RADIUS_M else f" ({EN14363_RULE})"
+        where = "" if verdict.within_radius_rule else f" ({EN14363_RULE})"
         angle = columns.format_compact(verdict.flange_angle_deg, 4)
         pair = verdict.flange_angle_source.startswith("the wheel/rail pair")
         nadal_text = f"Nadal {columns.format_number(verdict.nadal, 3)} (\u03b3 {angle}\u00b0{', pair' if pair else ''})"

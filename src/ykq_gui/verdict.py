@@ -28,7 +28,6 @@ from PySide6.QtWidgets import (
 
 from ykq_engine import columns
 from ykq_engine.assessment import FAIL, NOT_ASSESSABLE, PASS, Verdict
-from ykq_engine.limits import EN14363_MIN_RADIUS_M, EN14363_RULE
 
 from .plot_parts import curve_style
 
@@ -138,9 +137,7 @@ def limits_text(verdict, case) -> str:
     """The limits line: Nadal with the flange angle in use and where it comes from (the wheel/rail
     pair's or limits.flange_angle_deg), the Y/Q limit with the EN 14363 radius rule, Prud'homme."""
     lim = case.limits
-    yq = (f"Y/Q limit {columns.format_number(verdict.yq_limit, 3)} ({EN14363_RULE}"
-          + (f"; applied as given at R = {columns.format_compact(case.track.radius_m, 3)} m)"
-             if case.track.radius_m < EN14363_MIN_RADIUS_M else ")"))
+    yq = f"Y/Q limit {columns.format_number(verdict.yq_limit, 3)} ({verdict.yq_limit_rule})"
     source = "the wheel/rail pair" if verdict.flange_angle_source.startswith("the wheel/rail pair") else "as entered"
     return (f"Limits: Nadal {columns.format_number(verdict.nadal, 3)} (flange angle "
             f"{columns.format_compact(verdict.flange_angle_deg, 4)}\u00b0 {source}, "
