@@ -17,7 +17,8 @@ def test_the_rule_as_the_limits_line_says_it():
     assert limits.yq_limit_rule(150.0) == "EN 14363: R \u2265 250 m; applied as given at R = 150 m"
     assert limits.yq_limit_rule(145.5) == "EN 14363: R \u2265 250 m; applied as given at R = 145.5 m"
     assert limits.yq_limit_rule(300.0) == "EN 14363: R \u2265 250 m"
-    assert limits.within_radius_note(300.0) == "R = 300 m is within the EN 14363 range of the Y/Q limit (R \u2265 250 m)"
+    assert limits.within_radius_note(300.0) == ("R = 300 m is within the EN 14363 range of the Y/Q limit "
+                                                "(R \u2265 250 m)")
 
 
 def test_the_verdict_carries_the_rule_of_its_radius():
