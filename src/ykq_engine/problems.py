@@ -146,3 +146,15 @@ def as_problem(p: Problem | Sequence[Any], code: str = OTHER) -> Problem:
         return p
     key, value, message = p
     return Problem(key, value, message, code)
+
+
+def text_problem(key: str, value: object, max_chars: int) -> Problem | None:
+    """The problem of a name or label ``value`` that must be a non-empty text of at most
+    ``max_chars`` characters (TYPE: no text; REQUIRED: empty; SIZE: too long), or None."""
+    if not isinstance(value, str):
+        return Problem(key, value, "must be a non-empty text", TYPE)
+    if not value.strip():
+        return Problem(key, value, "must be a non-empty text", REQUIRED)
+    if len(value) > max_chars:
+        return Problem(key, value[:20] + "...", f"must be at most {max_chars} characters", SIZE)
+    return None

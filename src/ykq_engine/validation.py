@@ -36,7 +36,7 @@ from .case import (
 from .coupling import geometry as _cg, loads as _coupling
 from .coupling.loads import COUPLING_MODELS, FORCE_SOURCES, PRESETS
 from .limits import limit_problems
-from .problems import BEYOND_TABLE1, CHOICE, CROSS_FIELD, REQUIRED, SIZE, TYPE, Problem
+from .problems import BEYOND_TABLE1, CHOICE, CROSS_FIELD, REQUIRED, SIZE, TYPE, Problem, text_problem
 from .profiles import pair as profile_pair
 from .profiles.contact_geometry import inclination_problem
 from .profiles.delta_r import Profile
@@ -70,17 +70,6 @@ def validate(case: Case) -> list[Problem]:
     return _validate(case)[0]
 
 
-def _text_problem(key: str, value: object, max_chars: int) -> Problem | None:
-    """The problem of a name or label ``value`` that must be a non-empty text of at most
-    ``max_chars`` characters (TYPE: no text; REQUIRED: empty; SIZE: too long), or None."""
-    if not isinstance(value, str):
-        return Problem(key, value, "must be a non-empty text", TYPE)
-    if not value.strip():
-        return Problem(key, value, "must be a non-empty text", REQUIRED)
-    if len(value) > max_chars:
-        return Problem(key, value[:20] + "...", f"must be at most {max_chars} characters", SIZE)
-    return None
-
 
 def _radius_problem(p: Problem, limit: float | None, low: float | None) -> Problem:
     """The range problem of track.radius_m, with the advice where an over-widening given
@@ -111,7 +100,7 @@ def _validate(case: Case) -> tuple[list[Problem], derived.Derived | None]:
     once here and handed on (None when a single field is invalid)."""
     out: list[Problem] = []
     found: Problem | None
-    found = _text_problem("name", case.name, MAX_NAME_CHARS)
+    found = text_problem("name", case.name, MAX_NAME_CHARS)
     if found:
         out.append(found)
     for section, name, key, spec in _SECTION_FIELDS:
@@ -157,7 +146,7 @@ def _validate(case: Case) -> tuple[list[Problem], derived.Derived | None]:
     else:
         for i, c in enumerate(case.couplings, 1):
             pre = f"coupling[{i}]"
-            found = _text_problem(f"{pre}.label", c.label, MAX_LABEL_CHARS)
+            found = text_problem(f"{pre}.label", c.label, MAX_LABEL_CHARS)
             if found:
                 out.append(found)
             if not isinstance(c.enabled, bool):

@@ -35,7 +35,8 @@ import numpy as np
 
 from ..arrays import BoolArray, FloatArray, FloatLike, StrArray
 from ..interpolation import pchip, pchip_slopes
-from ..problems import CHOICE, CROSS_FIELD, POINTS, RANGE, REQUIRED, SIZE, TYPE, Problem
+from ..problems import CHOICE, CROSS_FIELD, POINTS, RANGE, SIZE, TYPE, Problem, text_problem
+from ..profiles.checks import is_number
 from ..profiles.delta_r import excerpt
 from ..units import MM_PER_M, m_to_mm, mm_to_m
 
@@ -128,12 +129,9 @@ class BufferCharacteristic:
         out: list[Problem] = []
         s, f = self.stroke_mm, self.force_kN
         ks, kf = f"{prefix}.stroke_mm", f"{prefix}.force_kN"
-        if not isinstance(self.name, str) or not self.name.strip():
-            out.append(Problem(f"{prefix}.name", self.name, "must be a non-empty text",
-                               REQUIRED if isinstance(self.name, str) else TYPE))
-        elif len(self.name) > MAX_NAME_CHARS:
-            out.append(Problem(f"{prefix}.name", self.name[:20] + "...", f"must be at most {MAX_NAME_CHARS} characters",
-                               SIZE))
+        named = text_problem(f"{prefix}.name", self.name, MAX_NAME_CHARS)
+        if named is not None:
+            out.append(named)
         if len(s) > MAX_BUFFER_POINTS:
             out.append(Problem(ks, len(s), f"has {len(s)} points; at most {MAX_BUFFER_POINTS}", SIZE))
             return out
@@ -173,12 +171,6 @@ class BufferCharacteristic:
         return out
 
 
-def _is_number(text: str) -> bool:
-    try:
-        return math.isfinite(float(text))
-    except ValueError:
-        return False
-
 
 def _parse_characteristic(text: str, source: str) -> tuple[tuple[float, ...], tuple[float, ...]]:
     """Rows ``stroke_mm,force_kN``; '#' comment lines and one header line are skipped. Errors
@@ -190,10 +182,10 @@ def _parse_characteristic(text: str, source: str) -> tuple[tuple[float, ...], tu
         cells = [c.strip() for c in row]
         if not any(cells) or cells[0].startswith("#"):
             continue
-        if not strokes and not header_seen and not _is_number(cells[0]):
+        if not strokes and not header_seen and not is_number(cells[0]):
             header_seen = True  # e.g. "stroke_mm,force_kN"
             continue
-        if len(cells) < 2 or not _is_number(cells[0]) or not _is_number(cells[1]):
+        if len(cells) < 2 or not is_number(cells[0]) or not is_number(cells[1]):
             raise ValueError(f"{source}, line {lineno}: {','.join(row)!r}: expected two numbers "
                              "'stroke_mm,force_kN'")
         if len(cells) > 2 and any(cells[2:]):

@@ -293,3 +293,11 @@ def _segments_touch(ax: FloatArray, ay: FloatArray, bx: FloatArray, by: FloatArr
     near = np.minimum(np.minimum(dist(ax, ay, bx, by, cx, cy), dist(ax, ay, bx, by, dx, dy)),
                       np.minimum(dist(cx, cy, dx, dy, ax, ay), dist(cx, cy, dx, dy, bx, by)))
     return proper | (near <= eps)
+
+
+def is_number(text: str) -> bool:
+    """The text of a cell or field is a finite number (a data line of a points file, not its header)."""
+    try:
+        return math.isfinite(float(text))
+    except ValueError:
+        return False

@@ -31,7 +31,8 @@ import numpy as np
 
 from ..arrays import FloatArray, FloatLike
 from ..interpolation import Lagrange3
-from ..problems import POINTS, RANGE, REQUIRED, SIZE, TYPE, Problem
+from ..problems import POINTS, RANGE, SIZE, TYPE, Problem, text_problem
+from .checks import is_number
 
 BUILTIN_NAME = "S78"
 PREFIX = "contact.profile"  # the case key of the profile
@@ -80,12 +81,9 @@ class Profile:
     def _find_problems(self, prefix: str) -> list[Problem]:
         out: list[Problem] = []
         y, d = self.lateral_mm, self.delta_r_mm
-        if not isinstance(self.name, str) or not self.name.strip():
-            out.append(Problem(f"{prefix}.name", self.name, "must be a non-empty text",
-                               REQUIRED if isinstance(self.name, str) else TYPE))
-        elif len(self.name) > MAX_NAME_CHARS:
-            out.append(Problem(f"{prefix}.name", self.name[:20] + "...", f"must be at most {MAX_NAME_CHARS} characters",
-                               SIZE))
+        named = text_problem(f"{prefix}.name", self.name, MAX_NAME_CHARS)
+        if named is not None:
+            out.append(named)
         if len(y) > MAX_POINTS:
             out.append(Problem(f"{prefix}.lateral_mm", len(y), f"has {len(y)} points; at most {MAX_POINTS}", SIZE))
             return out
@@ -142,23 +140,17 @@ def _parse_points(text: str, source: str) -> tuple[tuple[float, ...], tuple[floa
             if r and not r[0].lstrip().startswith("#")]
     if sep == ";":  # a decimal comma goes with the semicolon separator
         rows = [[c.replace(",", ".") for c in r] for r in rows]
-    if rows and not _is_number(rows[0][0]):
+    if rows and not is_number(rows[0][0]):
         rows = rows[1:]  # header
     ys, ds = [], []
     for lineno, row in enumerate(rows, 1):
-        if len(row) < 2 or not _is_number(row[0]) or not _is_number(row[1]):
+        if len(row) < 2 or not is_number(row[0]) or not is_number(row[1]):
             raise ValueError(f"{source}: data row {lineno} {row!r}: expected two numbers "
                              f"'lateral_mm{sep}delta_r_mm'")
         ys.append(float(row[0]))
         ds.append(float(row[1]))
     return tuple(ys), tuple(ds)
 
-
-def _is_number(s: str) -> bool:
-    try:
-        return math.isfinite(float(s))
-    except ValueError:
-        return False
 
 
 def load_profile_csv(path: str | os.PathLike[str], name: str | None = None) -> Profile:

@@ -60,7 +60,17 @@ import numpy as np
 import numpy.typing as npt
 
 from ..arrays import FloatArray
-from .checks import MAX_POINTS, ProfileFileError, check_points, number, quote, read_bytes, read_lines, regular_file
+from .checks import (
+    MAX_POINTS,
+    ProfileFileError,
+    check_points,
+    is_number,
+    number,
+    quote,
+    read_bytes,
+    read_lines,
+    regular_file,
+)
 from .definition import DefinitionFault, sample_definition
 
 try:
@@ -503,7 +513,7 @@ def read_csv(path: str | os.PathLike[str], kind: str, *, z_up: bool = True, mirr
         fields = _split_csv(text, sep)
         if first:
             first = False
-            if len(fields) < 2 or not (_is_number(fields[0]) and _is_number(fields[1])):
+            if len(fields) < 2 or not (is_number(fields[0]) and is_number(fields[1])):
                 continue  # header
         if len(fields) < 2:
             raise ProfileFileError(p, f"expected two numbers 'y_mm{sep if sep != 'blank' else ' '}z_mm', "
@@ -624,12 +634,6 @@ def _text_notes(texts: list[tuple[int, str]]) -> list[str]:
         out.append(f"... and {len(texts) - MAX_TEXT_NOTES} more point lines with text after their numbers")
     return out
 
-
-def _is_number(text: str) -> bool:
-    try:
-        return math.isfinite(float(text))
-    except ValueError:
-        return False
 
 
 def _detect_z_up(p: str | os.PathLike[str], kind: str | None, y: FloatArray, z: FloatArray) -> bool:
