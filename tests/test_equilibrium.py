@@ -1,13 +1,18 @@
 """The equilibrium in the secant position against its closed form (docs/method.md)."""
 
+from dataclasses import fields
+
 import numpy as np
 import pytest
 from case_helpers import paper_masses
 
 import ykq_engine
 from ykq_engine import equilibrium, forces, wheel_forces
+from ykq_engine.axle import AXLE_FIELDS
+from ykq_engine.case import CouplingCase
 from ykq_engine.derived import derive, speeds_kmh
-from ykq_engine.sweeping import loads, model
+from ykq_engine.sweeping import _curve_of, _enabled_loads, _solve_grid, loads, model
+from ykq_engine.validation import check_and_derive
 
 
 def solved(case):
@@ -61,3 +66,53 @@ def test_derailment_quotient_rule():
     y1 = np.array([-2.0, 0.0, 3.0])
     np.testing.assert_array_equal(wheel_forces.derailment_quotient(y1, np.full(3, 40.0), np.full(3, 50.0)),
                                   [0.05, 0.0, 0.06])
+
+
+def _equilibrium_arrays(eq):
+    """Every array of an Equilibrium (the axle states' fields and the alternatives' too)."""
+    out = {}
+    for f in fields(eq):
+        x = getattr(eq, f.name)
+        if isinstance(x, np.ndarray):
+            out[f.name] = x
+        elif f.name in ("axle1", "axle2"):
+            out.update({f"{f.name}.{n}": getattr(x, n) for n in AXLE_FIELDS})
+    for k, alt in enumerate(eq.alternatives):
+        out.update({f"alt{k}.{g.name}": getattr(alt, g.name) for g in fields(alt)})
+    return out
+
+
+def _hysteresis_case():
+    """Consistent with the paper's masses, R = 150 m, one coupling case F = 300 kN at BG 0.6341 m,
+    both wind directions, both coupling ends, every 1 km/h: secant, free and rope positions, and
+    several admissible states (tests/test_contact_states.py)."""
+    case = paper_masses(ykq_engine.paper_case()).set("track.wind_direction", "worst")
+    case = case.set("method.coupling_model", "worst").set("speed.first_kmh", 0.0).set("speed.step_kmh", 1.0)
+    coupling = CouplingCase("test", True, "custom", 0.0, 300.0, 0.6341)
+    return ykq_engine.Case(**{**case.__dict__, "couplings": (coupling,)})
+
+
+@pytest.mark.parametrize("which", ["paper", "hysteresis"])
+def test_the_axle_states_of_the_nodes_batched_are_those_node_by_node(which, monkeypatch):
+    """equilibrium._node_states evaluates the corners and the edges' scan nodes together: bit
+    for bit the numbers of evaluating them group by group (NODE_BATCH_ELEMENTS = 1) or node by
+    node where each is needed (SCAN_BATCH_ELEMENTS = 1: no batch at all)."""
+    case = ykq_engine.paper_case().set("method.variant", "consistent") if which == "paper" else _hysteresis_case()
+
+    def solve():
+        d = check_and_derive(case)
+        enabled = [c for c in case.couplings if c.enabled]
+        sol = _solve_grid(case, d, enabled, speeds_kmh(case, d.vmax_kmh), _curve_of(case, d),
+                          _enabled_loads(d.coupling, range(len(enabled))))
+        return _equilibrium_arrays(sol._eq)
+
+    ref = solve()
+    if which == "hysteresis":
+        assert np.any(ref["position"] == equilibrium.SEVERAL) and np.any(ref["position"] == equilibrium.FREE)
+    for name, value in (("NODE_BATCH_ELEMENTS", 1), ("SCAN_BATCH_ELEMENTS", 1)):
+        with monkeypatch.context() as m:
+            m.setattr(equilibrium, name, value)
+            got = solve()
+        assert got.keys() == ref.keys()
+        for key, x in ref.items():
+            np.testing.assert_array_equal(got[key], x, err_msg=f"{name}: {key}")

@@ -30,7 +30,7 @@ positions are the three with axle 1 on the exterior rail; ``solve`` searches all
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, fields, replace
 from typing import Any, TypeAlias, overload
 
@@ -172,6 +172,11 @@ class _Evaluator:
                           None if self.f_c is None else take(self.f_c),
                           None if self.axle2 is None else tuple(take(x) for x in self.axle2))
 
+    def load_shapes(self) -> list[tuple[int, ...]]:
+        """The shapes of the wheel loads (both axles): an axle state has their shape and the nodes'."""
+        loads = (self.n_e, self.n_i, self.eta) + (() if self.axle2 is None else tuple(self.axle2))
+        return [np.shape(x) for x in loads]
+
     @property
     def interior_contact_mm(self) -> FloatArray:
         """y_c of an axle in flange contact with the interior rail: -(c/2 + S)."""
@@ -197,6 +202,11 @@ class _Evaluator:
     def states(self, p: FloatArray, y1_mm: float | FloatArray | None = None,
                y2_mm: float | FloatArray | None = None) -> tuple[AxleState, AxleState]:
         y1, y2 = self.positions_mm(p, y1_mm, y2_mm)
+        return self.states_at(p, y1, y2)
+
+    def states_at(self, p: FloatArray, y1: float | FloatArray, y2: float | FloatArray
+                  ) -> tuple[AxleState, AxleState]:
+        """The axle states at polar distance p (axle 1's) with the axles at y1 and y2 [mm]."""
         ax1 = axle_state(self.m, p, y1, self.n_e, self.n_i, self.eta, self.load_terms)
         if self.axle2 is not None:  # a twisted track: axle 2's own wheel loads (docs/method.md (T3))
             n_e2, n_i2, eta2 = self.axle2
@@ -229,14 +239,16 @@ class _Evaluator:
         return big_a - p2, p2
 
     def scan_terms(self, p: FloatArray, y1_mm: float | FloatArray | None = None,
-                   y2_mm: float | FloatArray | None = None) -> tuple[FloatArray, float | FloatArray]:
+                   y2_mm: float | FloatArray | None = None, states: tuple[AxleState, AxleState] | None = None
+                   ) -> tuple[FloatArray, float | FloatArray]:
         """(alpha, w): the free axle's needed force, oriented as an edge is bisected (+P2 with
         axle 1 held, -P1 with axle 2 held), split as alpha + w: alpha from the creep forces
         and F (no coupling axis), w = -M/a -+ F_c/2 from the couplings (no speed axis). From
         the two equations: a P2 = -a T_y2 - F (p - x_F) + M_x - M - F_c a/2 and
         P1 = -(T_y + F + F_c) - P2. The same value as ``held_force`` up to rounding: for
-        scanning an edge, with the work on the full shape left to the points that need it."""
-        ax1, ax2 = self.states(p, y1_mm, y2_mm)
+        scanning an edge, with the work on the full shape left to the points that need it.
+        ``states``: the axle states at p (``_node_states``), computed here when not given."""
+        ax1, ax2 = self.states(p, y1_mm, y2_mm) if states is None else states
         a = self.m.pitch_m
         lever = p + a / 2.0 if self.m.lever_p_plus_half_pitch else p - a / 2.0  # A1
         core = (-a * ax2.t_y_kN - self.f * (p - lever) + ax1.moment_x_kNm + ax2.moment_x_kNm) / a
@@ -360,13 +372,67 @@ def _edge(ev: _Evaluator, shape: tuple[int, ...], sel: BoolArray, lo: FloatArray
 #: at most this many array elements in one evaluation of several scan nodes (a leading axis)
 SCAN_BATCH_ELEMENTS = 2_000_000
 SCAN_FRACTIONS = (0.0, 0.005, 0.02, 0.05, 0.1, 0.2, 0.5, 0.8, 0.9, 0.95, 0.98, 0.995, 1.0)
+#: at most this many values per array in one evaluation of the axle states at several nodes
+#: (``_node_states``, a solve's corners and scan nodes): larger arrays outgrow the caches and
+#: the allocator's reuse of freed memory, and an element then costs two to three times as much
+NODE_BATCH_ELEMENTS = 8192
 #: one edge to scan (``_extra_roots``): (configuration, held axle, its y_c, lo, hi, oriented
 #: force at lo and hi, p of the main root or NaN)
 _Scan: TypeAlias = tuple[int, int, float | FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]
 
 
-def _extra_roots(ev: _Evaluator, shape: tuple[int, ...], finite: BoolArray, scans: list[_Scan]
-                 ) -> list[StateNumbers]:
+def _inner_nodes(lo: float | FloatArray, hi: float | FloatArray, shape: tuple[int, ...], start: int = 0,
+                 stop: int | None = None) -> FloatArray:
+    """The polar distances of the inner scan nodes ``start:stop`` of the edge [lo, hi]
+    (SCAN_FRACTIONS without its ends), on a leading axis of nodes."""
+    t = np.asarray(SCAN_FRACTIONS[1:-1])[start:stop].reshape((-1,) + (1,) * len(shape))
+    out: FloatArray = lo + (hi - lo) * t
+    return out
+
+
+#: a group of nodes whose axle states ``_node_states`` evaluates together: (polar distances
+#: with a leading axis of nodes, the held axle 1 or 2, its y_c)
+_NodeGroup: TypeAlias = tuple[FloatArray, int, float | FloatArray]
+
+
+def _node_states(ev: _Evaluator, shape: tuple[int, ...], groups: Sequence[_NodeGroup]
+                 ) -> list[tuple[AxleState, AxleState]] | None:
+    """The axle states of every group of nodes (``_NodeGroup``), each with its leading axis of
+    nodes, from few evaluations of each axle: consecutive groups are evaluated together up to
+    NODE_BATCH_ELEMENTS values per axle-state array. The same numbers as ``ev.states`` node by
+    node (the formulas are elementwise), with the fixed cost of an axle state paid once per
+    batch instead of once per group. None where all the nodes together would exceed
+    SCAN_BATCH_ELEMENTS on the full shape (the groups are then evaluated where needed)."""
+    sizes = [int(np.shape(p)[0]) for p, _, _ in groups]
+    if sum(sizes) * max(1, int(np.prod(shape))) > SCAN_BATCH_ELEMENTS:
+        return None
+    parts = [(p, *ev.positions_mm(p, **{"y1_mm" if held == 1 else "y2_mm": y})) for p, held, y in groups]
+
+    def per_node(x: float | FloatArray) -> tuple[int, ...]:  # the shape of one node's values
+        return np.shape(x)[1:] if np.ndim(x) == len(shape) + 1 else np.shape(x)
+    grid = np.broadcast_shapes(*(per_node(x) for part in parts for x in part))
+    per_state = max(1, int(np.prod(np.broadcast_shapes(grid, *ev.load_shapes()))))
+    out: list[tuple[AxleState, AxleState]] = []
+    j = 0
+    while j < len(groups):  # consecutive groups up to NODE_BATCH_ELEMENTS (a group at least)
+        k = j + 1
+        while k < len(groups) and sum(sizes[j:k + 1]) * per_state <= NODE_BATCH_ELEMENTS:
+            k += 1
+        p_all, y1_all, y2_all = (np.concatenate([np.broadcast_to(part[i], (n,) + grid) for part, n in
+                                                 zip(parts[j:k], sizes[j:k], strict=True)]) for i in range(3))
+        both = ev.states_at(p_all, y1_all, y2_all)
+        start = 0
+        for n in sizes[j:k]:
+            at = slice(start, start + n)
+            ax1, ax2 = (AxleState(*(getattr(ax, name)[at] for name in AXLE_FIELDS)) for ax in both)
+            out.append((ax1, ax2))
+            start += n
+        j = k
+    return out
+
+
+def _extra_roots(ev: _Evaluator, shape: tuple[int, ...], finite: BoolArray, scans: list[_Scan],
+                 scan_states: Sequence[tuple[AxleState, AxleState]] | None = None) -> list[StateNumbers]:
     """The stable roots of each edge's needed flange force besides its main root: the edge
     [lo, hi] is cut at SCAN_FRACTIONS (each node one polar distance for every point, so the
     profile geometry is computed once per node); every interval whose
@@ -374,23 +440,24 @@ def _extra_roots(ev: _Evaluator, shape: tuple[int, ...], finite: BoolArray, scan
     both sides) and does not hold the main root is bisected to BISECTION_TOL_M. Kept where the
     root is converged (|force| <= ROOT_TOL_KN) and the held axle's flange force has its sign.
     ``scans``: (configuration, held axle, its y_c, lo, hi, oriented force at lo and hi, p of
-    the main root or NaN)."""
+    the main root or NaN); ``scan_states``: per scan the axle states at its inner nodes
+    (``_node_states``), computed here when not given."""
     out: list[StateNumbers] = []
-    for config, held, y_held, lo, hi, f_lo, f_hi, main_p in scans:
+    for i, (config, held, y_held, lo, hi, f_lo, f_hi, main_p) in enumerate(scans):
         kw = "y1_mm" if held == 1 else "y2_mm"
         sign = 1.0 if held == 1 else -1.0  # the free axle's force: P2 (axle 1 held) or P1, oriented
         nodes = [lo + (hi - lo) * tj for tj in SCAN_FRACTIONS]
         inner = np.asarray(SCAN_FRACTIONS[1:-1])
         size = max(1, int(np.prod(shape)))
-        batch = max(1, SCAN_BATCH_ELEMENTS // size)
+        batch = inner.size if scan_states is not None else max(1, SCAN_BATCH_ELEMENTS // size)
         positive = [np.broadcast_to(f_lo > 0.0, shape)]  # > 0 at each node (NaN: no)
         nan_at = [np.broadcast_to(np.isnan(f_lo), shape)]
         for k in range(0, inner.size, batch):  # several nodes in one evaluation: a leading axis
-            t = inner[k:k + batch].reshape((-1,) + (1,) * len(shape))
-            alpha, w = ev.scan_terms(lo + (hi - lo) * t, **{kw: y_held})
+            p_t = _inner_nodes(lo, hi, shape, k, k + batch)
+            alpha, w = ev.scan_terms(p_t, **{kw: y_held}, states=None if scan_states is None else scan_states[i])
             v = alpha + w
-            positive.extend(np.broadcast_to(v > 0.0, (t.shape[0],) + shape))
-            nan_at.extend(np.broadcast_to(np.isnan(v), (t.shape[0],) + shape))
+            positive.extend(np.broadcast_to(v > 0.0, p_t.shape[:1] + shape))
+            nan_at.extend(np.broadcast_to(np.isnan(v), p_t.shape[:1] + shape))
         positive.append(np.broadcast_to(f_hi > 0.0, shape))
         nan_at.append(np.broadcast_to(np.isnan(f_hi), shape))
         for j in range(len(nodes) - 1):
@@ -511,13 +578,28 @@ def solve(m: Model, f_kN: float | FloatArray, m_tlc_kNm: float | FloatArray, n_e
                                 np.shape(m.radius_m), np.shape(0.0 if f_c_kN is None else f_c_kN),
                                 *(() if axle2 is None else (np.shape(x) for x in axle2)))
     ev = _Evaluator(m, f_kN, m_tlc_kNm, n_e_kN, n_i_kN, eta_m, f_c_kN, axle2)
-    # --- the paper's positions (axle 1 on the exterior rail), as before -------------------
-    # the axle states at p_c and p_s keep the (small) shape of the geometry where they can
-    at_c, at_s = ev.states(m.p_rope_m), ev.states(m.p_secant_m)
     a = m.pitch_m
     hi_mm, lo_mm = m.flange_contact_mm, ev.interior_contact_mm
     p_c, p_s = m.p_rope_m, m.p_secant_m
     p_r = a - p_s  # axle 1 on the interior rail, axle 2 on the exterior rail: a/2 - R sigma/a
+    # the four edges scanned for roots (``_extra_roots``), in the order of ``scans`` below:
+    # (held axle, its y_c, lo, hi)
+    edges_scanned: tuple[tuple[int, float | FloatArray, FloatArray, FloatArray], ...] = (
+        (1, hi_mm, p_c, p_s), (1, lo_mm, p_r, p_c), (2, hi_mm, p_r, p_c), (2, lo_mm, p_c, p_s))
+    # the axle states at the four corners (axle 1 held) and at the edges' scan nodes, at once
+    # where the grid is small enough (None: each where it is needed)
+    at_corners: list[tuple[FloatArray, float | FloatArray]] = [(p_c, hi_mm), (p_s, hi_mm), (p_c, lo_mm), (p_r, lo_mm)]
+    nodes = _node_states(ev, shape, [(_leading(p_, shape), 1, y_) for p_, y_ in at_corners]
+                         + [(_inner_nodes(lo_, hi_, shape), held_, y_) for held_, y_, lo_, hi_ in edges_scanned])
+    corner_states: list[tuple[AxleState, AxleState] | None] = [None] * 4
+    scan_states = None
+    if nodes is not None:
+        corner_states = [(_first_node(ax1_), _first_node(ax2_)) for ax1_, ax2_ in nodes[:4]]
+        scan_states = nodes[4:]
+    # --- the paper's positions (axle 1 on the exterior rail), as before -------------------
+    # the axle states at p_c and p_s keep the (small) shape of the geometry where they can
+    at_c = ev.states(m.p_rope_m) if corner_states[0] is None else corner_states[0]
+    at_s = ev.states(m.p_secant_m) if corner_states[1] is None else corner_states[1]
     # the secant and rope corners give g(p_s), g(p_c) and the paper's positions' P1, P2
     sec = _corner(ev, shape, p_s, None, EXTERIOR, INTERIOR, at_s)
     rope = _corner(ev, shape, p_c, None, EXTERIOR, EXTERIOR, at_c)
@@ -548,8 +630,8 @@ def solve(m: Model, f_kN: float | FloatArray, m_tlc_kNm: float | FloatArray, n_e
     solved: dict[int, _Solved] = {
         SECANT: sec,
         ROPE: rope,
-        ROPE_INTERIOR: _corner(ev, shape, p_c, lo_mm, INTERIOR, INTERIOR),
-        SECANT_REVERSED: _corner(ev, shape, p_r, lo_mm, INTERIOR, EXTERIOR),
+        ROPE_INTERIOR: _corner(ev, shape, p_c, lo_mm, INTERIOR, INTERIOR, corner_states[2]),
+        SECANT_REVERSED: _corner(ev, shape, p_r, lo_mm, INTERIOR, EXTERIOR, corner_states[3]),
     }
     solved[FREE] = _Solved(free, True, p, y_c1, y_c2, p1, p2, ax1, ax2, ok=free & (p1 < 0.0))
     sec, rope = solved[SECANT], solved[ROPE]
@@ -581,7 +663,7 @@ def solve(m: Model, f_kN: float | FloatArray, m_tlc_kNm: float | FloatArray, n_e
     for s in solved.values():
         s.ok = s.ok & finite
     # every other stable root on the four edges (found by scanning each edge)
-    extras = _extra_roots(ev, shape, finite, scans)
+    extras = _extra_roots(ev, shape, finite, scans, scan_states)
     # no flange on axle 1 with axle 2 free (or on a rail): only where no boundary state is
     nested = finite & ~np.logical_or.reduce([s.ok for s in solved.values()])
     nested_config = np.full(shape, NONE)
@@ -661,6 +743,17 @@ def solve(m: Model, f_kN: float | FloatArray, m_tlc_kNm: float | FloatArray, n_e
     y1 = p1 + ax1.t_y_kN
     return Equilibrium(p, out_position, p1, p2, y1, ax1, ax2, configuration, contact1, contact2,
                        y_c1, y_c2, n_ok >= 1, mask, tuple(alternatives))
+
+
+def _first_node(ax: AxleState) -> AxleState:
+    """The axle state of the first node of ``ax`` (a leading axis of nodes)."""
+    return AxleState(*(getattr(ax, name)[0] for name in AXLE_FIELDS))
+
+
+def _leading(x: FloatLike, shape: tuple[int, ...]) -> FloatArray:
+    """``x`` (broadcastable to ``shape``) on a leading axis of one node."""
+    x = np.asarray(x, dtype=float)
+    return x.reshape((1,) * (len(shape) + 1 - x.ndim) + x.shape)
 
 
 def _select(mask: BoolArray, a: AxleState, b: AxleState, shape: tuple[int, ...]) -> AxleState:
