@@ -9,7 +9,7 @@ assessment quantities (docs/method.md: "Contact states", "Wheel forces", "Wind d
 from __future__ import annotations
 
 import functools
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
@@ -395,48 +395,116 @@ def _solve_grid(case: Case, d: Derived, couplings: Sequence[CouplingCase], speed
     in every wind direction the case's track.wind_direction asks for (one, or two for 'worst':
     a leading axis) and at every coupling end method.coupling_model asks for (stacked on the
     coupling axis). ``couplings_at``: the coupling forces of ``couplings`` on that curve.
-    ``twist_dq_kN``: the twisted track's wheel unloading dQ_t (a float, or one per coupling
-    case), docs/method.md "Twisted track"; None: the uniform curve."""
+    ``twist_dq_kN``: the twisted track's wheel unloading dQ_t (docs/method.md "Twisted track"):
+    a float, or an array (n_couplings, *extra) of unloadings per coupling case (the solution's
+    arrays then have the axes ``extra`` between the coupling axis and the speeds'); None: the
+    uniform curve."""
     t, w = case.track, case.wagon
     f_cn = forces.uncompensated_centrifugal_kN(speed_kmh, at.radius_m, mm_to_m(at.cant_mm), t.half_gauge_m,
                                                d.suspended_mass_t, w.flexibility)  # eq. (23)
     signs = wind.signs(case, f_cn)  # (n_directions, *shape of f_cn)
     n_dir = signs.shape[0]
-    # (n_ends * n_couplings, *radius shape) against the speeds: eq. (19) / (CG10), and (CG11)
-    shape = (len(couplings),) + (1,) * (np.ndim(f_cn) - couplings_at.radius_m.ndim) + couplings_at.radius_m.shape
+    dq_t = None if twist_dq_kN is None else np.asarray(twist_dq_kN, dtype=float)
+    per_case = dq_t is not None and dq_t.ndim > 0
+    extra = dq_t.shape[1:] if dq_t is not None and per_case else ()
+    # (n_couplings, *radius shape) against the speeds: eq. (19) / (CG10), and (CG11)
+    shape = (len(couplings),) + (1,) * (len(extra) + np.ndim(f_cn) - couplings_at.radius_m.ndim) \
+        + couplings_at.radius_m.shape
     end_loads = couplings_at.end_loads()
     ends = tuple(e for e, _, _ in end_loads)
-    m_tlc = np.concatenate([np.broadcast_to(m, couplings_at.moment_one_end_kNm.shape).reshape(shape)
-                            for _, m, _ in end_loads])
+    # the ends stacked on the coupling axis (end-major); with an unloading per coupling case on
+    # an axis of their own, (n_ends, n_couplings, ...), so that the creep forces (which do not
+    # depend on the end) are computed once for all ends (``_EndMajor`` stacks them after)
+    join = np.stack if per_case else np.concatenate
+    m_tlc = join([np.broadcast_to(m, couplings_at.moment_one_end_kNm.shape).reshape(shape) for _, m, _ in end_loads])
     f_c = None
     if any(fc is not None for _, _, fc in end_loads):
-        f_c = np.concatenate([np.zeros(shape) if fc is None else fc.reshape(shape) for _, _, fc in end_loads])
+        f_c = join([np.zeros(shape) if fc is None else fc.reshape(shape) for _, _, fc in end_loads])
     if n_dir > 1:  # a leading axis of wind directions: (n_dir, 1, *shape) against (n_couplings, *shape)
-        f_cn_d, signs = f_cn[None, None], signs[:, None]
+        lead = (1,) * (np.ndim(m_tlc) - np.ndim(f_cn))
+        f_cn_d, signs = f_cn.reshape((1,) + lead + f_cn.shape), signs.reshape((n_dir,) + lead + f_cn.shape)
     else:
         f_cn_d, signs = f_cn, signs[0]
     f_v_shown, f_v_eq, dq, q_e, q_i = loads(case, d, f_cn_d, signs)
-    if twist_dq_kN is not None:  # (T3), (T4): the twist's unloading on top of dQ, per axle
-        dq_t = np.asarray(twist_dq_kN, dtype=float)
-        if dq_t.ndim:  # one per coupling case: on the coupling axis, every end
-            dq_t = np.tile(dq_t, len(ends)).reshape((-1,) + (1,) * (len(shape) - 1))
+    if dq_t is not None:  # (T3), (T4): the twist's unloading on top of dQ, per axle
+        if per_case:  # one per coupling case (and ``extra``): against the speeds
+            dq_t = dq_t.reshape(dq_t.shape + (1,) * np.ndim(f_cn))
         ax1, ax2 = twist.axle_loads(q_e, q_i, dq, dq_t, d.wheel_load_kN, t.half_gauge_m)
         eq = equilibrium.solve(model(case, d, at), f_cn_d + f_v_eq, m_tlc, ax1[0], ax1[1], ax1[2], f_c, axle2=ax2)
-        return _Solution(f_cn, f_v_shown, f_v_eq, ax1[0], ax1[1], eq, n_dir, ends, q_axle2=ax2[:2])
+        q: list[FloatArray] = [f_v_shown, f_v_eq, ax1[0], ax1[1], ax2[0], ax2[1]]
+        if per_case:
+            stack = _EndMajor(len(shape) - 1, len(ends))
+            eq, q = stack.equilibrium(eq), [stack(x) for x in q]
+        return _Solution(f_cn, q[0], q[1], q[2], q[3], eq, n_dir, ends, q_axle2=(q[4], q[5]))
     eta = creep.load_offset_m(dq, d.wheel_load_kN, t.half_gauge_m)  # eq. (7)
     eq = equilibrium.solve(model(case, d, at), f_cn_d + f_v_eq, m_tlc, q_e, q_i, eta, f_c)
     return _Solution(f_cn, f_v_shown, f_v_eq, q_e, q_i, eq, n_dir, ends)
 
 
-def twisted_flange_yq(r: SweepResult, dq_t_kN: FloatLike) -> tuple[FloatArray, BoolArray]:
-    """(flanging-wheel Y/Q, admissible), each (n_cases, n_speeds), of the coupling cases of ``r``
-    (one load state) at its speeds on twisted track with the unloading ``dq_t_kN`` (one per
-    coupling case): one solve for every case (``twist_limit.limiting_twists``)."""
+class _EndMajor:
+    """Arrays of the layout ([n_dir,] n_ends, n_couplings, *rest) as the end-major one
+    ([n_dir,] n_ends * n_couplings, *rest) the solution reads (the ends stacked on the coupling
+    axis); ``rest_ndim``: the number of the axes ``rest``. An array that does not reach the
+    coupling axis stays as it is; one without the ends' axis gets it (the same for every end)."""
+
+    def __init__(self, rest_ndim: int, n_ends: int) -> None:
+        self.rest_ndim, self.n_ends = rest_ndim, n_ends
+
+    def __call__(self, x: npt.ArrayLike) -> npt.NDArray[Any]:
+        x = np.asarray(x)
+        if x.ndim <= self.rest_ndim:  # no coupling axis
+            return x
+        if x.ndim == self.rest_ndim + 1:  # the coupling axis without the ends'
+            x = x[None]
+        k = x.ndim - self.rest_ndim - 2  # the ends' axis
+        if x.shape[k] == 1 and x.shape[k + 1] == 1:
+            return x.reshape(x.shape[:k] + (1,) + x.shape[k + 2:])
+        full = x.shape[:k] + (self.n_ends, x.shape[k + 1]) + x.shape[k + 2:]
+        return np.broadcast_to(x, full).reshape(x.shape[:k] + (-1,) + x.shape[k + 2:])
+
+    def equilibrium(self, eq: equilibrium.Equilibrium) -> equilibrium.Equilibrium:
+        """``eq`` with every array end-major (the axle states' fields when first read)."""
+        values: dict[str, Any] = {}
+        for f in fields(equilibrium.Equilibrium):
+            v = getattr(eq, f.name)
+            if isinstance(v, axle.AxleState):
+                values[f.name] = _MappedAxle(v, self)
+            elif f.name == "alternatives":  # compact arrays over ``where`` in C order: unchanged
+                values[f.name] = tuple(replace(a, where=self(a.where)) for a in v)
+            else:
+                values[f.name] = self(v)
+        return equilibrium.Equilibrium(**values)
+
+
+class _MappedAxle(axle.AxleState):
+    """The AxleState whose fields are ``fn`` of another one's, each built when first read. Not
+    for ``dataclasses.replace``."""
+
+    def __init__(self, source: axle.AxleState, fn: Callable[[npt.ArrayLike], FloatArray]) -> None:  # noqa: D107
+        object.__setattr__(self, "_mapped", (source, fn))
+
+    def __getattr__(self, name: str) -> FloatArray:  # a field not built yet
+        if name not in axle.AXLE_FIELDS:
+            raise AttributeError(name)
+        source, fn = self.__dict__["_mapped"]
+        x: FloatArray = fn(getattr(source, name))
+        object.__setattr__(self, name, x)
+        return x
+
+
+def twisted_flange_yq(r: SweepResult, dq_t_kN: FloatLike, speed_index: npt.ArrayLike | None = None
+                      ) -> tuple[FloatArray, BoolArray]:
+    """(flanging-wheel Y/Q, admissible), each (n_cases, *extra, n_speeds), of the coupling cases
+    of ``r`` (one load state) at its speeds (or those of ``speed_index``) on twisted track with
+    the unloadings ``dq_t_kN``, (n_cases, *extra): one solve for every case and unloading
+    (``twist_limit.limiting_twists``). A point's numbers do not depend on the others solved."""
     case, d = r.case, r.derived
     index = [c.number - 1 for c in r.cases]
-    sol = _solve_grid(case, d, [case.couplings[i] for i in index], r.speed_kmh, _curve_of(case, d),
-                      _enabled_loads(d.coupling, index), np.asarray(dq_t_kN, dtype=float))
-    shape = (len(index), r.speed_kmh.size)
+    v = r.speed_kmh if speed_index is None else r.speed_kmh[np.asarray(speed_index, dtype=int)]
+    dq_t = np.asarray(dq_t_kN, dtype=float)
+    sol = _solve_grid(case, d, [case.couplings[i] for i in index], v, _curve_of(case, d),
+                      _enabled_loads(d.coupling, index), dq_t)
+    shape = dq_t.shape + v.shape
     return np.broadcast_to(sol.yq_flange, shape), np.broadcast_to(sol.admissible, shape)
 
 
