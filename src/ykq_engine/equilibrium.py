@@ -418,9 +418,13 @@ def _node_states(ev: _Evaluator, shape: tuple[int, ...], groups: Sequence[_NodeG
         k = j + 1
         while k < len(groups) and sum(sizes[j:k + 1]) * per_state <= NODE_BATCH_ELEMENTS:
             k += 1
-        p_all, y1_all, y2_all = (np.concatenate([np.broadcast_to(part[i], (n,) + grid) for part, n in
-                                                 zip(parts[j:k], sizes[j:k], strict=True)]) for i in range(3))
-        both = ev.states_at(p_all, y1_all, y2_all)
+        stacked = np.empty((3, sum(sizes[j:k])) + grid)  # p, y_c1, y_c2 of the batch's nodes
+        start = 0
+        for part, n in zip(parts[j:k], sizes[j:k], strict=True):
+            for i in range(3):
+                stacked[i, start:start + n] = part[i]
+            start += n
+        both = ev.states_at(stacked[0], stacked[1], stacked[2])
         start = 0
         for n in sizes[j:k]:
             at = slice(start, start + n)
@@ -450,21 +454,18 @@ def _extra_roots(ev: _Evaluator, shape: tuple[int, ...], finite: BoolArray, scan
         inner = np.asarray(SCAN_FRACTIONS[1:-1])
         size = max(1, int(np.prod(shape)))
         batch = inner.size if scan_states is not None else max(1, SCAN_BATCH_ELEMENTS // size)
-        positive = [np.broadcast_to(f_lo > 0.0, shape)]  # > 0 at each node (NaN: no)
-        nan_at = [np.broadcast_to(np.isnan(f_lo), shape)]
+        positive = np.empty((len(nodes),) + shape, bool)  # > 0 at each node (NaN: no)
+        nan_at = np.empty((len(nodes),) + shape, bool)
+        positive[0], nan_at[0] = f_lo > 0.0, np.isnan(f_lo)
         for k in range(0, inner.size, batch):  # several nodes in one evaluation: a leading axis
             p_t = _inner_nodes(lo, hi, shape, k, k + batch)
             alpha, w = ev.scan_terms(p_t, **{kw: y_held}, states=None if scan_states is None else scan_states[i])
             v = alpha + w
-            positive.extend(np.broadcast_to(v > 0.0, p_t.shape[:1] + shape))
-            nan_at.extend(np.broadcast_to(np.isnan(v), p_t.shape[:1] + shape))
-        positive.append(np.broadcast_to(f_hi > 0.0, shape))
-        nan_at.append(np.broadcast_to(np.isnan(f_hi), shape))
-        for j in range(len(nodes) - 1):
-            cross = positive[j] & ~positive[j + 1] & ~nan_at[j + 1]  # > 0 to <= 0: a stable root between
-            if not cross.any():
-                continue
-            cross &= finite
+            positive[1 + k:1 + k + p_t.shape[0]], nan_at[1 + k:1 + k + p_t.shape[0]] = v > 0.0, np.isnan(v)
+        positive[-1], nan_at[-1] = f_hi > 0.0, np.isnan(f_hi)
+        crossing = positive[:-1] & ~positive[1:] & ~nan_at[1:]  # > 0 to <= 0: a stable root between
+        for j in np.flatnonzero(crossing.reshape(len(nodes) - 1, -1).any(axis=1)):
+            cross = crossing[j] & finite
             a, b = np.broadcast_to(nodes[j], shape), np.broadcast_to(nodes[j + 1], shape)
             cross &= ~((main_p >= a) & (main_p <= b))  # not the main root's interval (NaN: none)
             if not np.any(cross):

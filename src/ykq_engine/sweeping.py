@@ -459,8 +459,9 @@ class _EndMajor:
         k = x.ndim - self.rest_ndim - 2  # the ends' axis
         if x.shape[k] == 1 and x.shape[k + 1] == 1:
             return x.reshape(x.shape[:k] + (1,) + x.shape[k + 2:])
-        full = x.shape[:k] + (self.n_ends, x.shape[k + 1]) + x.shape[k + 2:]
-        return np.broadcast_to(x, full).reshape(x.shape[:k] + (-1,) + x.shape[k + 2:])
+        if x.shape[k] != self.n_ends:
+            x = np.broadcast_to(x, x.shape[:k] + (self.n_ends,) + x.shape[k + 1:])
+        return x.reshape(x.shape[:k] + (-1,) + x.shape[k + 2:])
 
     def equilibrium(self, eq: equilibrium.Equilibrium) -> equilibrium.Equilibrium:
         """``eq`` with every array end-major (the axle states' fields when first read)."""

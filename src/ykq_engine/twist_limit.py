@@ -17,7 +17,7 @@ from . import sweeping
 from .twist import MIN_WHEEL_LOAD_SHARE, largest_unloading_kN, stiffness_kN_per_mille, unloading_kN, yq_limit
 
 if TYPE_CHECKING:
-    from .arrays import BoolArray, FloatArray
+    from .arrays import BoolArray, FloatArray, IntArray, StrArray
     from .sweeping import SweepResult
 
 #: the search of ``limiting_twists`` stops at this width of the wheel unloading's bracket, kN
@@ -52,55 +52,9 @@ def limiting_twists(result: SweepResult) -> dict[int, LimitingTwist]:
             continue
         d = r.derived
         numbers = [c.number for c in r.cases]
-        lim = yq_limit(case, d)
-        most = max(largest_unloading_kN(case, d), 0.0)
-
-        def excess(yq: FloatArray, lim: float = lim) -> FloatArray:
-            """1/lim - 1/Y/Q: >= 0 where Y/Q reaches the limit; nearly linear in dQ_t (Y/Q ~ Y/(Q - dQ_t)
-            with Y almost constant), which the search below converges on in a few steps."""
-            with np.errstate(divide="ignore"):
-                return 1.0 / lim - 1.0 / np.maximum(yq, 1e-12)
-
-        def worst_yq(dq_t: FloatArray, r: SweepResult = r) -> FloatArray:
-            """``excess`` of the largest flanging-wheel Y/Q on twisted track per coupling case at dQ_t."""
-            yq, ok = sweeping.twisted_flange_yq(r, dq_t)
-            return excess(np.max(np.where(ok & np.isfinite(yq), yq, -np.inf), axis=1))
-
-        n = len(numbers)
-        dq_case = unloading_kN(case)
-        # the two ends the sweep has solved already: no twist (the uniform curve, bit for bit
-        # the twisted track at dQ_t = 0) and the case's own twist
-        f_0 = excess(np.array([_largest(c.YQ_flange, c.admissible) for c in r.cases]))
-        f_case = excess(np.array([_largest(c.YQ_flange_twist, c.twist_admissible) for c in r.cases]))
-        reason = np.full(n, "", dtype=object)
-        dq_yq = np.full(n, np.nan)
-        dq_yq[f_0 >= 0.0] = 0.0
-        reason[f_0 >= 0.0] = "the limit is reached without twist"
-        if k_t > 0.0 and np.any(f_0 < 0.0):
-            lo = np.where(f_case < 0.0, dq_case, 0.0)
-            f_lo = np.where(f_case < 0.0, f_case, f_0)
-            hi, f_hi = np.full(n, dq_case), f_case.copy()
-            beyond = (f_0 < 0.0) & (f_case < 0.0)
-            if np.any(beyond):  # the limit lies beyond the case's twist, up to a wheel at 10 % of Q0:
-                # first a little beyond the straight line through the two known ends (of ``excess``,
-                # nearly linear), then, where still below the limit, at the end
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    guess = dq_case - 1.05 * f_case * dq_case / (f_case - f_0)
-                guess = np.where(np.isfinite(guess) & (guess > dq_case), np.minimum(guess, most), most)
-                f_guess = worst_yq(np.where(beyond, guess, hi))
-                hi, f_hi = np.where(beyond, guess, hi), np.where(beyond, f_guess, f_hi)
-                short = beyond & (f_guess < 0.0) & (guess < most)
-                lo, f_lo = np.where(short, guess, lo), np.where(short, f_guess, f_lo)
-                if np.any(short):
-                    hi = np.where(short, most, hi)
-                    f_hi = np.where(short, worst_yq(hi), f_hi)
-            reason[(f_0 < 0.0) & (f_hi < 0.0)] = (f"not reached before a wheel keeps {MIN_WHEEL_LOAD_SHARE:.0%} of "
-                                                  f"Q0 (dQ_t = {most:.1f} kN)")
-            go = (f_0 < 0.0) & (f_hi >= 0.0) & (hi > lo)
-            dq_yq[go] = _bracketed_root(worst_yq, lo, hi, f_lo, f_hi, go)[go]
-        elif k_t <= 0.0:
-            reason[f_0 < 0.0] = "the twist unloads no wheel (twist stiffness 0)"
+        dq_yq, reason = _yq_unloading(r, k_t)
         # (T5) the flanging wheel's unloading grows by (dQ_t' - dQ_t)/Q0 from the case's twist
+        dq_case = unloading_kN(case)
         u_case = float(np.nanmax([np.max(c.dQ_Q0_twist) for c in r.cases]))
         dq_u = dq_case + (case.twist.unloading_limit - u_case) * d.wheel_load_kN
         for k, number in enumerate(numbers):
@@ -112,6 +66,114 @@ def limiting_twists(result: SweepResult) -> dict[int, LimitingTwist]:
             if old is None or _smaller(new.per_mille, old.per_mille):
                 out[number] = new
     return out
+
+
+def _yq_unloading(r: SweepResult, k_t: float, subset: bool = True) -> tuple[FloatArray, StrArray]:
+    """(dQ_t, reason) per coupling case of the load state ``r``: the unloading at which the
+    largest flanging-wheel Y/Q on twisted track over the verdict's speeds reaches its limit (NaN
+    where it is not reached, with the reason). Searched on a few speeds first (``subset``,
+    those of the largest Y/Q without twist and at the case's twist, where the largest is found
+    in the cases tried), then checked over every speed: the largest over every speed is never
+    below the subset's, so the subset's bracket is the search's where the full grid agrees at
+    its lower end (and its answer, to BISECTION_TOL_KN or YQ_TOL); where it does not, the
+    search goes on over every speed below that point. ``subset=False``: every step over every
+    speed."""
+    case, d = r.case, r.derived
+    lim = yq_limit(case, d)
+    most = max(largest_unloading_kN(case, d), 0.0)
+
+    def excess(yq: FloatArray) -> FloatArray:
+        """1/lim - 1/Y/Q: >= 0 where Y/Q reaches the limit; nearly linear in dQ_t (Y/Q ~ Y/(Q - dQ_t)
+        with Y almost constant), which the search below converges on in a few steps."""
+        with np.errstate(divide="ignore"):
+            return 1.0 / lim - 1.0 / np.maximum(yq, 1e-12)
+
+    def worst_yq(speeds: IntArray | None) -> Callable[[FloatArray], FloatArray]:
+        """``excess`` of the largest flanging-wheel Y/Q on twisted track per coupling case at dQ_t,
+        over the verdict's speeds ``speeds`` (None: all)."""
+        def fn(dq_t: FloatArray) -> FloatArray:
+            yq, ok = sweeping.twisted_flange_yq(r, dq_t, speeds)
+            return excess(np.max(np.where(ok & np.isfinite(yq), yq, -np.inf), axis=-1))
+        return fn
+
+    n = len(r.cases)
+    dq_case = unloading_kN(case)
+    # the two ends the sweep has solved already: no twist (the uniform curve, bit for bit
+    # the twisted track at dQ_t = 0) and the case's own twist
+    f_0 = excess(np.array([_largest(c.YQ_flange, c.admissible) for c in r.cases]))
+    f_case = excess(np.array([_largest(c.YQ_flange_twist, c.twist_admissible) for c in r.cases]))
+    reason = np.full(n, "", dtype=object)
+    dq_yq = np.full(n, np.nan)
+    dq_yq[f_0 >= 0.0] = 0.0
+    reason[f_0 >= 0.0] = "the limit is reached without twist"
+    if k_t <= 0.0:
+        reason[f_0 < 0.0] = "the twist unloads no wheel (twist stiffness 0)"
+        return dq_yq, reason
+    if not np.any(f_0 < 0.0):
+        return dq_yq, reason
+    # the largest known end below the limit over every speed, and the search's start
+    lo_full = np.where(f_case < 0.0, dq_case, 0.0)
+    f_lo_full = np.where(f_case < 0.0, f_case, f_0)
+    full = worst_yq(None)
+    fn = worst_yq(_peak_speeds(r)) if subset else full
+    lo, f_lo, hi, f_hi = _bracket(fn, f_0, f_case, dq_case, most)
+    go = (f_0 < 0.0) & (f_hi >= 0.0) & (hi > lo)
+    found, lo, hi = _bracketed_root(fn, lo, hi, f_lo, f_hi, go)
+    not_reached = (f_0 < 0.0) & (f_hi < 0.0)
+    if subset:
+        # over every speed: the answer's lower end stays below the limit (collapsed on a root:
+        # the root is within YQ_TOL), and the limit is not reached at ``most`` either
+        at = np.where(not_reached, most, lo)
+        check = np.where(not_reached | go, at, 0.0)
+        f_at = full(check)
+        ok = np.where(go & (lo == hi), f_at <= YQ_TOL, f_at < 0.0)
+        again = (go | not_reached) & ~ok
+        if np.any(again):  # the subset missed the largest Y/Q: search on [lo_full, at] over every speed
+            found = np.where(again, _bracketed_root(full, lo_full, at, f_lo_full, f_at, again)[0], found)
+            not_reached &= ~again
+            go |= again
+    reason[not_reached] = (f"not reached before a wheel keeps {MIN_WHEEL_LOAD_SHARE:.0%} of "
+                           f"Q0 (dQ_t = {most:.1f} kN)")
+    dq_yq[go] = found[go]
+    return dq_yq, reason
+
+
+def _peak_speeds(r: SweepResult) -> IntArray:
+    """Indices of the verdict's speeds where each coupling case's flanging-wheel Y/Q is largest
+    without twist and at the case's twist, with their neighbours, and the first and last speed."""
+    n = r.speed_kmh.size
+    peaks = [0, n - 1]
+    for c in r.cases:
+        for yq, ok in ((c.YQ_flange, c.admissible), (c.YQ_flange_twist, c.twist_admissible)):
+            v = np.where(np.asarray(ok, bool) & np.isfinite(yq), yq, -np.inf)
+            k = int(np.argmax(v))
+            peaks.extend((max(k - 1, 0), k, min(k + 1, n - 1)))
+    return np.unique(peaks)
+
+
+def _bracket(fn: Callable[[FloatArray], FloatArray], f_0: FloatArray, f_case: FloatArray, dq_case: float,
+             most: float) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """(lo, f_lo, hi, f_hi): the bracket of the search per coupling case, from no twist
+    (``f_0``) and the case's twist (``f_case``), extended beyond the case's twist up to ``most``
+    where the limit is not reached there (f_hi < 0 where it is not reached at ``most``)."""
+    lo = np.where(f_case < 0.0, dq_case, 0.0)
+    f_lo = np.where(f_case < 0.0, f_case, f_0)
+    hi, f_hi = np.full(f_0.shape, dq_case), f_case.copy()
+    beyond = (f_0 < 0.0) & (f_case < 0.0)
+    if np.any(beyond):  # the limit lies beyond the case's twist, up to a wheel at 10 % of Q0:
+        # first a little beyond the straight line through the two known ends (of ``excess``,
+        # nearly linear), then, where still below the limit, at the end
+        with np.errstate(divide="ignore", invalid="ignore"):
+            guess = dq_case - 1.05 * f_case * dq_case / (f_case - f_0)
+        guess = np.where(np.isfinite(guess) & (guess > dq_case), np.minimum(guess, most), most)
+        f_guess = fn(np.where(beyond, guess, hi))
+        hi, f_hi = np.where(beyond, guess, hi), np.where(beyond, f_guess, f_hi)
+        short = beyond & (f_guess < 0.0) & (guess < most)
+        lo, f_lo = np.where(short, guess, lo), np.where(short, f_guess, f_lo)
+        if np.any(short):
+            hi = np.where(short, most, hi)
+            f_hi = np.where(short, fn(hi), f_hi)
+    return lo, f_lo, hi, f_hi
 
 
 def _largest(values: FloatArray, admissible: BoolArray) -> float:
@@ -127,9 +189,10 @@ MAX_STEPS = 60
 
 
 def _bracketed_root(fn: Callable[[FloatArray], FloatArray], lo: FloatArray, hi: FloatArray, f_lo: FloatArray,
-                    f_hi: FloatArray, go: BoolArray) -> FloatArray:
-    """Per element where ``go``: dQ_t in [lo, hi] where fn(dQ_t) crosses 0 (f_lo < 0 <=
-    f_hi), to BISECTION_TOL_KN. A bracketing search like bisection, each step one solve of every
+                    f_hi: FloatArray, go: BoolArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """(x, lo, hi) per element where ``go``: dQ_t = x in [lo, hi] where fn(dQ_t) crosses 0
+    (f_lo < 0 <= f_hi), to BISECTION_TOL_KN, and the final bracket (lo = hi = x where the value
+    at x is within YQ_TOL of 0). A bracketing search like bisection, each step one solve of every
     coupling case at its own point: the point is the false position of the bracket (the Illinois
     step halves the value of an end kept twice, so that both ends close in); it stops where the
     bracket is narrower than BISECTION_TOL_KN or the value is within YQ_TOL of 0. The
@@ -156,7 +219,9 @@ def _bracketed_root(fn: Callable[[FloatArray], FloatArray], lo: FloatArray, hi: 
         # a crossing found to within YQ_TOL of the limit ends it (dY/Q per kN is about 0.02)
         done = active & (np.abs(f) <= YQ_TOL)
         lo, hi = np.where(done, x, lo), np.where(done, x, hi)
-    return np.where(f_hi - f_lo != 0.0, lo - f_lo * (hi - lo) / (f_hi - f_lo), 0.5 * (lo + hi)).clip(lo, hi)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = np.where(f_hi - f_lo != 0.0, lo - f_lo * (hi - lo) / (f_hi - f_lo), 0.5 * (lo + hi)).clip(lo, hi)
+    return x, lo, hi
 
 
 def _smaller(a: float, b: float) -> bool:
