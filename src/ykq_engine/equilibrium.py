@@ -450,12 +450,11 @@ def _extra_roots(ev: _Evaluator, shape: tuple[int, ...], finite: BoolArray, scan
     for i, (config, held, y_held, lo, hi, f_lo, f_hi, main_p) in enumerate(scans):
         kw = "y1_mm" if held == 1 else "y2_mm"
         sign = 1.0 if held == 1 else -1.0  # the free axle's force: P2 (axle 1 held) or P1, oriented
-        nodes = [lo + (hi - lo) * tj for tj in SCAN_FRACTIONS]
         inner = np.asarray(SCAN_FRACTIONS[1:-1])
         size = max(1, int(np.prod(shape)))
         batch = inner.size if scan_states is not None else max(1, SCAN_BATCH_ELEMENTS // size)
-        positive = np.empty((len(nodes),) + shape, bool)  # > 0 at each node (NaN: no)
-        nan_at = np.empty((len(nodes),) + shape, bool)
+        positive = np.empty((len(SCAN_FRACTIONS),) + shape, bool)  # > 0 at each node (NaN: no)
+        nan_at = np.empty((len(SCAN_FRACTIONS),) + shape, bool)
         positive[0], nan_at[0] = f_lo > 0.0, np.isnan(f_lo)
         for k in range(0, inner.size, batch):  # several nodes in one evaluation: a leading axis
             p_t = _inner_nodes(lo, hi, shape, k, k + batch)
@@ -464,9 +463,9 @@ def _extra_roots(ev: _Evaluator, shape: tuple[int, ...], finite: BoolArray, scan
             positive[1 + k:1 + k + p_t.shape[0]], nan_at[1 + k:1 + k + p_t.shape[0]] = v > 0.0, np.isnan(v)
         positive[-1], nan_at[-1] = f_hi > 0.0, np.isnan(f_hi)
         crossing = positive[:-1] & ~positive[1:] & ~nan_at[1:]  # > 0 to <= 0: a stable root between
-        for j in np.flatnonzero(crossing.reshape(len(nodes) - 1, -1).any(axis=1)):
+        for j in np.flatnonzero(crossing.reshape(len(SCAN_FRACTIONS) - 1, -1).any(axis=1)):
             cross = crossing[j] & finite
-            a, b = np.broadcast_to(nodes[j], shape), np.broadcast_to(nodes[j + 1], shape)
+            a, b = (np.broadcast_to(lo + (hi - lo) * SCAN_FRACTIONS[i], shape) for i in (j, j + 1))
             cross &= ~((main_p >= a) & (main_p <= b))  # not the main root's interval (NaN: none)
             if not np.any(cross):
                 continue

@@ -376,8 +376,7 @@ class _Solution:
         if self.g is not None:
             first_bad = np.where(self.pick(bad), self.g, 1 - self.g)  # the reported one if it is bad
             names = np.array(["wind towards the exterior: ", "wind towards the interior: "])
-            msg = np.where(bad[0] | bad[1], np.char.add(names[first_bad], self.pick(msg, first_bad)),
-                           self.pick(msg))
+            msg = _where_joined(bad[0] | bad[1], names[first_bad], self.pick(msg, first_bad), self.pick(msg))
             bad = bad[0] | bad[1]
         if self.n_end == 1:
             return msg
@@ -385,8 +384,21 @@ class _Solution:
         out = msg_e[0]
         for k in range(self.n_end - 1, 0, -1):  # the first end that is not assessable names itself
             end_text = f"{coupling.END_TEXT[self.ends[k]]}: "
-            out = np.where(bad_e[k] & ~bad_e[0], np.char.add(end_text, msg_e[k]), out)
-        return np.where(bad_e[0] & (self.n_end > 1), np.char.add(f"{coupling.END_TEXT[self.ends[0]]}: ", out), out)
+            out = _where_joined(bad_e[k] & ~bad_e[0], end_text, msg_e[k], out)
+        return _where_joined(bad_e[0] & (self.n_end > 1), f"{coupling.END_TEXT[self.ends[0]]}: ", out, out)
+
+
+def _where_joined(where: BoolArray, prefix: str | StrArray, text: StrArray, other: StrArray) -> StrArray:
+    """np.where(where, np.char.add(prefix, text), other) (its dtype too), the strings joined only
+    where ``where`` holds (usually nowhere)."""
+    where = np.asarray(where)
+    shape = np.broadcast_shapes(where.shape, np.shape(prefix), np.shape(text), np.shape(other))
+    empty = np.char.add(np.asarray(prefix).ravel()[:0], np.asarray(text).ravel()[:0])
+    out: StrArray = np.array(np.broadcast_to(other, shape), dtype=np.result_type(empty.dtype, np.asarray(other).dtype))
+    if np.any(where):
+        at = np.broadcast_to(where, shape)
+        out[at] = np.char.add(np.broadcast_to(prefix, shape)[at], np.broadcast_to(text, shape)[at])
+    return out
 
 
 def _solve_grid(case: Case, d: Derived, couplings: Sequence[CouplingCase], speed_kmh: FloatLike, at: Curve,

@@ -111,25 +111,29 @@ def _yq_unloading(r: SweepResult, k_t: float, subset: bool = True) -> tuple[Floa
         return dq_yq, reason
     if not np.any(f_0 < 0.0):
         return dq_yq, reason
-    # the largest known end below the limit over every speed, and the search's start
+    # the largest known end below the limit over every speed
     lo_full = np.where(f_case < 0.0, dq_case, 0.0)
     f_lo_full = np.where(f_case < 0.0, f_case, f_0)
     full = worst_yq(None)
     fn = worst_yq(_peak_speeds(r)) if subset else full
-    lo, f_lo, hi, f_hi = _bracket(fn, f_0, f_case, dq_case, most)
-    go = (f_0 < 0.0) & (f_hi >= 0.0) & (hi > lo)
-    found, lo, hi = _bracketed_root(fn, lo, hi, f_lo, f_hi, go)
-    not_reached = (f_0 < 0.0) & (f_hi < 0.0)
+    active = f_0 < 0.0
+    # the bracket: [0, the case's twist] where the case's twist reaches the limit, else
+    # [the case's twist, ``most``] (a wheel at 10 % of Q0) with the value at ``most`` unknown
+    beyond = active & (f_case < 0.0)
+    hi = np.where(beyond, most, dq_case)
+    f_hi = np.where(beyond, np.nan, f_case)
+    found, lo, hi, f_hi = _search(fn, lo_full, hi, f_lo_full, f_hi, active)
+    not_reached = active & (f_hi < 0.0)
+    go = active & ~not_reached
     if subset:
         # over every speed: the answer's lower end stays below the limit (collapsed on a root:
         # the root is within YQ_TOL), and the limit is not reached at ``most`` either
         at = np.where(not_reached, most, lo)
-        check = np.where(not_reached | go, at, 0.0)
-        f_at = full(check)
+        f_at = full(np.where(active, at, 0.0))
         ok = np.where(go & (lo == hi), f_at <= YQ_TOL, f_at < 0.0)
-        again = (go | not_reached) & ~ok
+        again = active & ~ok
         if np.any(again):  # the subset missed the largest Y/Q: search on [lo_full, at] over every speed
-            found = np.where(again, _bracketed_root(full, lo_full, at, f_lo_full, f_at, again)[0], found)
+            found = np.where(again, _search(full, lo_full, at, f_lo_full, f_at, again)[0], found)
             not_reached &= ~again
             go |= again
     reason[not_reached] = (f"not reached before a wheel keeps {MIN_WHEEL_LOAD_SHARE:.0%} of "
@@ -151,31 +155,6 @@ def _peak_speeds(r: SweepResult) -> IntArray:
     return np.unique(peaks)
 
 
-def _bracket(fn: Callable[[FloatArray], FloatArray], f_0: FloatArray, f_case: FloatArray, dq_case: float,
-             most: float) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """(lo, f_lo, hi, f_hi): the bracket of the search per coupling case, from no twist
-    (``f_0``) and the case's twist (``f_case``), extended beyond the case's twist up to ``most``
-    where the limit is not reached there (f_hi < 0 where it is not reached at ``most``)."""
-    lo = np.where(f_case < 0.0, dq_case, 0.0)
-    f_lo = np.where(f_case < 0.0, f_case, f_0)
-    hi, f_hi = np.full(f_0.shape, dq_case), f_case.copy()
-    beyond = (f_0 < 0.0) & (f_case < 0.0)
-    if np.any(beyond):  # the limit lies beyond the case's twist, up to a wheel at 10 % of Q0:
-        # first a little beyond the straight line through the two known ends (of ``excess``,
-        # nearly linear), then, where still below the limit, at the end
-        with np.errstate(divide="ignore", invalid="ignore"):
-            guess = dq_case - 1.05 * f_case * dq_case / (f_case - f_0)
-        guess = np.where(np.isfinite(guess) & (guess > dq_case), np.minimum(guess, most), most)
-        f_guess = fn(np.where(beyond, guess, hi))
-        hi, f_hi = np.where(beyond, guess, hi), np.where(beyond, f_guess, f_hi)
-        short = beyond & (f_guess < 0.0) & (guess < most)
-        lo, f_lo = np.where(short, guess, lo), np.where(short, f_guess, f_lo)
-        if np.any(short):
-            hi = np.where(short, most, hi)
-            f_hi = np.where(short, fn(hi), f_hi)
-    return lo, f_lo, hi, f_hi
-
-
 def _largest(values: FloatArray, admissible: BoolArray) -> float:
     """The largest of ``values`` over the admissible points (-inf: none)."""
     v = np.where(np.asarray(admissible, bool) & np.isfinite(values), values, -np.inf)
@@ -184,44 +163,62 @@ def _largest(values: FloatArray, admissible: BoolArray) -> float:
 
 #: the search stops where 1/lim - 1/(Y/Q) is this close to 0 (Y/Q within about 1e-4 of 1.2)
 YQ_TOL = 1e-4
-#: at most this many steps of ``_bracketed_root`` (it stops long before: BISECTION_TOL_KN)
+#: at most this many steps of ``_search`` (it stops long before: BISECTION_TOL_KN)
 MAX_STEPS = 60
+#: the first step of ``_search`` cuts each bracket into this many equal parts
+FIRST_PARTS = 16
+#: each later step evaluates the false position of the bracket moved by these multiples of
+#: BISECTION_TOL_KN to either side, and the bracket's middle
+STEP_OFFSETS = (0.45, 1.8, 7.2, 28.8)
 
 
-def _bracketed_root(fn: Callable[[FloatArray], FloatArray], lo: FloatArray, hi: FloatArray, f_lo: FloatArray,
-                    f_hi: FloatArray, go: BoolArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """(x, lo, hi) per element where ``go``: dQ_t = x in [lo, hi] where fn(dQ_t) crosses 0
-    (f_lo < 0 <= f_hi), to BISECTION_TOL_KN, and the final bracket (lo = hi = x where the value
-    at x is within YQ_TOL of 0). A bracketing search like bisection, each step one solve of every
-    coupling case at its own point: the point is the false position of the bracket (the Illinois
-    step halves the value of an end kept twice, so that both ends close in); it stops where the
-    bracket is narrower than BISECTION_TOL_KN or the value is within YQ_TOL of 0. The
-    bracket always holds the crossing."""
+def _search(fn: Callable[[FloatArray], FloatArray], lo: FloatArray, hi: FloatArray, f_lo: FloatArray,
+            f_hi: FloatArray, go: BoolArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """(x, lo, hi, f_hi) per element where ``go``: dQ_t = x in [lo, hi] where fn(dQ_t) crosses 0
+    (f_lo < 0 <= f_hi; f_hi NaN: not known, the first step evaluates ``hi`` too), to
+    BISECTION_TOL_KN, with the final bracket (lo = hi = x where the value at x is within YQ_TOL
+    of 0) and the value at its upper end (< 0 where fn does not reach 0 up to ``hi``). A
+    bracketing search like bisection, each step one solve of every coupling case at several
+    points of its own bracket (a trailing axis of ``fn``'s argument), keeping the first part
+    where fn crosses 0: the first step cuts the bracket into FIRST_PARTS, each later one
+    evaluates points close to either side of the bracket's false position (STEP_OFFSETS;
+    1/lim - 1/(Y/Q) is nearly linear in dQ_t, so the crossing is usually among them) and its
+    middle (so the bracket at least halves). It stops where the bracket is narrower than
+    BISECTION_TOL_KN or a value is within YQ_TOL of 0. The bracket always holds the crossing."""
     lo, hi, f_lo, f_hi = (np.array(x, dtype=float) for x in (lo, hi, f_lo, f_hi))
-    side = np.zeros(lo.shape, int)  # the end kept last: -1 lo, +1 hi
     active = np.array(go, dtype=bool)
-    for _ in range(MAX_STEPS):
-        active &= (hi - lo) > BISECTION_TOL_KN
+    for step in range(MAX_STEPS):
+        active &= ((hi - lo) > BISECTION_TOL_KN) | np.isnan(f_hi)  # an unknown upper end: evaluated
         if not np.any(active):
             break
-        with np.errstate(divide="ignore", invalid="ignore"):
-            x = lo - f_lo * (hi - lo) / (f_hi - f_lo)  # false position
-        x = np.where(np.isfinite(x) & (x >= lo) & (x <= hi), x, 0.5 * (lo + hi))
-        f = fn(np.where(active, x, lo))
-        above = active & (f >= 0.0)
-        below = active & (f < 0.0)
-        # Illinois: an end kept a second time in a row counts half its value
-        f_lo = np.where(above & (side == -1), 0.5 * f_lo, f_lo)
-        f_hi = np.where(below & (side == 1), 0.5 * f_hi, f_hi)
-        hi, f_hi = np.where(above, x, hi), np.where(above, f, f_hi)
-        lo, f_lo = np.where(below, x, lo), np.where(below, f, f_lo)
-        side = np.where(above, -1, np.where(below, 1, side))
+        width = (hi - lo)[:, None]
+        if step == 0:  # FIRST_PARTS equal parts, and the upper end (its value may be unknown)
+            x = lo[:, None] + width * (np.arange(1, FIRST_PARTS + 1) / FIRST_PARTS)
+        else:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                guess = lo - f_lo * (hi - lo) / (f_hi - f_lo)  # false position
+            guess = np.where(np.isfinite(guess), guess, 0.5 * (lo + hi))[:, None]
+            offsets = BISECTION_TOL_KN * np.array(STEP_OFFSETS)
+            x = np.concatenate((guess - offsets[::-1], guess + offsets, lo[:, None] + 0.5 * width), axis=1)
+            x = np.sort(np.clip(x, lo[:, None], hi[:, None]), axis=1)
+        f = fn(np.where(active[:, None], x, lo[:, None]))
+        f_hi = np.where(active & np.isnan(f_hi), f[:, -1], f_hi)  # the first step's last point is ``hi``
+        # the first point at or above 0 (``hi`` where none is), and the one before it
+        xs = np.concatenate((lo[:, None], x, hi[:, None]), axis=1)
+        fs = np.concatenate((f_lo[:, None], f, f_hi[:, None]), axis=1)
+        up = np.argmax(np.concatenate((fs[:, :-1] >= 0.0, np.ones_like(lo, bool)[:, None]), axis=1), axis=1)
+        x_lo, x_hi = np.take_along_axis(xs, (up - 1)[:, None], 1)[:, 0], np.take_along_axis(xs, up[:, None], 1)[:, 0]
+        v_lo, v_hi = np.take_along_axis(fs, (up - 1)[:, None], 1)[:, 0], np.take_along_axis(fs, up[:, None], 1)[:, 0]
+        lo, f_lo = np.where(active, x_lo, lo), np.where(active, v_lo, f_lo)
+        hi, f_hi = np.where(active, x_hi, hi), np.where(active, v_hi, f_hi)
         # a crossing found to within YQ_TOL of the limit ends it (dY/Q per kN is about 0.02)
-        done = active & (np.abs(f) <= YQ_TOL)
-        lo, hi = np.where(done, x, lo), np.where(done, x, hi)
+        for x_end, v_end in ((x_hi, v_hi), (x_lo, v_lo)):
+            done = active & (np.abs(v_end) <= YQ_TOL) & (lo < hi)
+            lo, hi = np.where(done, x_end, lo), np.where(done, x_end, hi)
+        active &= ~(f_hi < 0.0)  # not reached up to ``hi``
     with np.errstate(divide="ignore", invalid="ignore"):
         x = np.where(f_hi - f_lo != 0.0, lo - f_lo * (hi - lo) / (f_hi - f_lo), 0.5 * (lo + hi)).clip(lo, hi)
-    return x, lo, hi
+    return x, lo, hi, f_hi
 
 
 def _smaller(a: float, b: float) -> bool:
