@@ -1,15 +1,22 @@
-"""The limiting-twist search (docs/method.md, "Twisted track", "The inverse answer"): an
-unloading per coupling case solved on its own axis gives bit for bit the numbers of one solve
-per unloading, and the search on a few speeds, checked over every speed, gives the answer of
-the search over every speed."""
+"""The twisted track's solves and the limiting-twist search (docs/method.md, "Twisted track",
+"The inverse answer"): unloadings solved on an axis of their own (one per coupling case, or the
+uniform curve and the twisted track together) give bit for bit the numbers of one solve per
+unloading, and the search on a few speeds, checked over every speed, gives the answer of the
+search over every speed."""
 
 import math
+from dataclasses import fields
 
 import numpy as np
 import pytest
+from case_helpers import paper_masses
 
 import ykq_engine
 from ykq_engine import sweeping, twist, twist_limit
+from ykq_engine.axle import AXLE_FIELDS
+from ykq_engine.case import CouplingCase
+from ykq_engine.derived import speeds_kmh
+from ykq_engine.validation import check_and_derive
 
 
 def _cases():
@@ -98,3 +105,43 @@ def test_a_subset_that_misses_the_peak_goes_on_over_every_speed(monkeypatch):
     fast, why = twist_limit._yq_unloading(r, k_t)
     assert not any(why) and sum(calls) > 1  # the check over every speed failed: full steps followed
     np.testing.assert_allclose(fast, full, rtol=0.0, atol=twist_limit.BISECTION_TOL_KN)
+
+
+def _hysteresis_case():
+    """Consistent with the paper's masses, R = 150 m, F = 300 kN at BG 0.6341 m, both wind
+    directions and coupling ends, every 1 km/h, on twisted track: several admissible states."""
+    case = paper_masses(ykq_engine.paper_case()).set("track.wind_direction", "worst")
+    case = case.set("method.coupling_model", "worst").set("speed.first_kmh", 0.0).set("speed.step_kmh", 1.0)
+    coupling = CouplingCase("test", True, "custom", 0.0, 300.0, 0.6341)
+    return ykq_engine.Case(**{**case.__dict__, "couplings": (coupling,)}).set("twist.enabled", True)
+
+
+@pytest.mark.parametrize("name", ["paper", "hysteresis"])
+def test_the_uniform_curve_and_the_twisted_track_in_one_solve_are_the_two_solves(name):
+    """The sweep solves the uniform curve and the twisted track together (_solve_grid_twists,
+    the unloadings 0 and dQ_t on an axis of their own): bit for bit each one solved alone, its
+    several admissible states too."""
+    case = _cases()["paper"] if name == "paper" else _hysteresis_case()
+    d = check_and_derive(case)
+    enabled = [c for c in case.couplings if c.enabled]
+    args = (case, d, enabled, speeds_kmh(case, d.vmax_kmh), sweeping._curve_of(case, d),
+            sweeping._enabled_loads(d.coupling, range(len(enabled))))
+    dq_t = twist.unloading_kN(case)
+    both = sweeping._solve_grid_twists(*args, (0.0, dq_t))
+    alone = sweeping._solve_grid(*args), sweeping._solve_grid(*args, dq_t)
+    if name == "hysteresis":
+        assert np.any(alone[0].several) and alone[0]._eq.alternatives
+    names = ("yq_flange", "yq_flange_wheel", "yq_flange_configuration", "yq_flange_end", "admissible", "several",
+             "other_configuration", "other_y1", "other_yq_flange", "sum_y_abs", "sum_y_end", "message", "yq",
+             "q_e", "q_i", "f_v_shown", "wind_sign")
+    for a, b in zip(both, alone, strict=True):
+        for attr in names:
+            np.testing.assert_array_equal(*np.broadcast_arrays(getattr(a, attr), getattr(b, attr)), err_msg=attr)
+        for f in fields(a.eq):
+            x, y = getattr(a.eq, f.name), getattr(b.eq, f.name)
+            if isinstance(x, np.ndarray):
+                np.testing.assert_array_equal(x, y, err_msg=f.name)
+        for side in ("axle1", "axle2"):
+            for n in AXLE_FIELDS:
+                np.testing.assert_array_equal(getattr(getattr(a.eq, side), n), getattr(getattr(b.eq, side), n))
+        np.testing.assert_array_equal(a.wheels.YQ, b.wheels.YQ)

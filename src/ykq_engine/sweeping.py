@@ -389,20 +389,47 @@ class _Solution:
 
 
 def _where_joined(where: BoolArray, prefix: str | StrArray, text: StrArray, other: StrArray) -> StrArray:
-    """np.where(where, np.char.add(prefix, text), other) (its dtype too), the strings joined only
-    where ``where`` holds (usually nowhere)."""
+    """The strings of np.where(where, np.char.add(prefix, text), other), joined only where
+    ``where`` holds (usually nowhere: then ``other`` itself)."""
     where = np.asarray(where)
+    if not np.any(where):
+        return other
     shape = np.broadcast_shapes(where.shape, np.shape(prefix), np.shape(text), np.shape(other))
     empty = np.char.add(np.asarray(prefix).ravel()[:0], np.asarray(text).ravel()[:0])
     out: StrArray = np.array(np.broadcast_to(other, shape), dtype=np.result_type(empty.dtype, np.asarray(other).dtype))
-    if np.any(where):
-        at = np.broadcast_to(where, shape)
-        out[at] = np.char.add(np.broadcast_to(prefix, shape)[at], np.broadcast_to(text, shape)[at])
+    at = np.broadcast_to(where, shape)
+    out[at] = np.char.add(np.broadcast_to(prefix, shape)[at], np.broadcast_to(text, shape)[at])
     return out
 
 
 def _solve_grid(case: Case, d: Derived, couplings: Sequence[CouplingCase], speed_kmh: FloatLike, at: Curve,
                 couplings_at: coupling.CouplingLoads, twist_dq_kN: float | FloatArray | None = None) -> _Solution:
+    """Every coupling case at every speed on the curve ``at`` (``_solved``), as a ``_Solution``."""
+    return _Solution(*_solved(case, d, couplings, speed_kmh, at, couplings_at, twist_dq_kN))
+
+
+def _solve_grid_twists(case: Case, d: Derived, couplings: Sequence[CouplingCase], speed_kmh: FloatLike, at: Curve,
+                       couplings_at: coupling.CouplingLoads, twist_dq_kN: Sequence[float]) -> list[_Solution]:
+    """``_solve_grid`` on twisted track at each unloading of ``twist_dq_kN`` (0: the uniform
+    curve, bit for bit), the unloadings on an axis of their own of one solve (its fixed cost
+    paid once), split into one solution per unloading."""
+    dq = np.asarray(twist_dq_kN, dtype=float)[None, :]  # every coupling case alike
+    f_cn, f_v_shown, f_v_eq, q_e, q_i, eq, n_dir, ends, q_axle2 = _solved(case, d, couplings, speed_kmh, at,
+                                                                           couplings_at, dq)
+    axis = -eq.P1_kN.ndim + (2 if n_dir > 1 else 1)  # the unloadings' axis, after the coupling axis
+    out = []
+    for j in range(dq.shape[1]):
+        take = _Taken(axis, j)
+        assert q_axle2 is not None
+        out.append(_Solution(f_cn, take(f_v_shown), take(f_v_eq), take(q_e), take(q_i), take.equilibrium(eq), n_dir,
+                             ends, q_axle2=(take(q_axle2[0]), take(q_axle2[1]))))
+    return out
+
+
+def _solved(case: Case, d: Derived, couplings: Sequence[CouplingCase], speed_kmh: FloatLike, at: Curve,
+            couplings_at: coupling.CouplingLoads, twist_dq_kN: float | FloatArray | None = None
+            ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, equilibrium.Equilibrium, int,
+                       tuple[str, ...], tuple[FloatArray, FloatArray] | None]:
     """Every coupling case at every speed on the curve ``at`` (one radius or an array of radii),
     in every wind direction the case's track.wind_direction asks for (one, or two for 'worst':
     a leading axis) and at every coupling end method.coupling_model asks for (stacked on the
@@ -410,7 +437,7 @@ def _solve_grid(case: Case, d: Derived, couplings: Sequence[CouplingCase], speed
     ``twist_dq_kN``: the twisted track's wheel unloading dQ_t (docs/method.md "Twisted track"):
     a float, or an array (n_couplings, *extra) of unloadings per coupling case (the solution's
     arrays then have the axes ``extra`` between the coupling axis and the speeds'); None: the
-    uniform curve."""
+    uniform curve. Returns the arguments of ``_Solution``."""
     t, w = case.track, case.wagon
     f_cn = forces.uncompensated_centrifugal_kN(speed_kmh, at.radius_m, mm_to_m(at.cant_mm), t.half_gauge_m,
                                                d.suspended_mass_t, w.flexibility)  # eq. (23)
@@ -447,10 +474,10 @@ def _solve_grid(case: Case, d: Derived, couplings: Sequence[CouplingCase], speed
         if per_case:
             stack = _EndMajor(len(shape) - 1, len(ends))
             eq, q = stack.equilibrium(eq), [stack(x) for x in q]
-        return _Solution(f_cn, q[0], q[1], q[2], q[3], eq, n_dir, ends, q_axle2=(q[4], q[5]))
+        return f_cn, q[0], q[1], q[2], q[3], eq, n_dir, ends, (q[4], q[5])
     eta = creep.load_offset_m(dq, d.wheel_load_kN, t.half_gauge_m)  # eq. (7)
     eq = equilibrium.solve(model(case, d, at), f_cn_d + f_v_eq, m_tlc, q_e, q_i, eta, f_c)
-    return _Solution(f_cn, f_v_shown, f_v_eq, q_e, q_i, eq, n_dir, ends)
+    return f_cn, f_v_shown, f_v_eq, q_e, q_i, eq, n_dir, ends, None
 
 
 class _EndMajor:
@@ -505,6 +532,43 @@ class _MappedAxle(axle.AxleState):
         return x
 
 
+class _Taken:
+    """Arrays at index ``index`` of the axis ``axis`` (negative: from the last), the axis
+    dropped; an array that does not reach it stays as it is, one of length 1 there gives its
+    only entry."""
+
+    def __init__(self, axis: int, index: int) -> None:
+        self.axis, self.index = axis, index
+
+    def __call__(self, x: npt.ArrayLike) -> npt.NDArray[Any]:
+        x = np.asarray(x)
+        if x.ndim < -self.axis:
+            return x
+        out: npt.NDArray[Any] = x.take(self.index if x.shape[self.axis] > 1 else 0, axis=self.axis)
+        return out
+
+    def equilibrium(self, eq: equilibrium.Equilibrium) -> equilibrium.Equilibrium:
+        """``eq`` at the index (the axle states' fields when first read; an alternative state's
+        numbers, compact over its points in C order, those of the points at the index)."""
+        values: dict[str, Any] = {}
+        for f in fields(equilibrium.Equilibrium):
+            v = getattr(eq, f.name)
+            if isinstance(v, axle.AxleState):
+                values[f.name] = _MappedAxle(v, self)
+            elif f.name == "alternatives":
+                alternatives = []
+                for a in v:
+                    at = np.nonzero(a.where)[a.where.ndim + self.axis] == self.index
+                    if np.any(at):
+                        alternatives.append(replace(a, where=self(a.where), **{
+                            g.name: getattr(a, g.name)[at] for g in fields(a)
+                            if g.name not in ("configuration", "where")}))
+                values[f.name] = tuple(alternatives)
+            else:
+                values[f.name] = self(v)
+        return equilibrium.Equilibrium(**values)
+
+
 def twisted_flange_yq(r: SweepResult, dq_t_kN: FloatLike, speed_index: npt.ArrayLike | None = None
                       ) -> tuple[FloatArray, BoolArray]:
     """(flanging-wheel Y/Q, admissible), each (n_cases, *extra, n_speeds), of the coupling cases
@@ -552,17 +616,23 @@ def _table_and_verdict_grid(case: Case, d: Derived, v: FloatArray) -> SweepResul
     both = np.union1d(grid, v)
     full = _sweep_state(case, d, both)
     table = _rows_at(full, np.searchsorted(both, v))
-    return replace(table, verdict_grid=_rows_at(full, np.searchsorted(both, grid)))
+    # the table's speeds above V_max are not the verdict's; else the verdict's speeds are all
+    return replace(table, verdict_grid=full if both.size == grid.size else _rows_at(full, np.searchsorted(both, grid)))
+
+
+def _speed_fields(c: CaseResult) -> list[str]:
+    """The names of the fields of ``c`` that are arrays over its speeds."""
+    n = c.speed_kmh.shape
+    return [f.name for f in fields(CaseResult) if isinstance(x := getattr(c, f.name), np.ndarray) and x.shape == n]
 
 
 def _rows_at(r: SweepResult, index: npt.ArrayLike) -> SweepResult:
     """``r`` at the speeds ``r.speed_kmh[index]``."""
     index = np.asarray(index, dtype=int)
+    names = _speed_fields(r.cases[0]) if r.cases else []
     cases = []
     for c in r.cases:
-        changes: dict[str, Any] = {f.name: getattr(c, f.name)[index] for f in fields(CaseResult)
-                                   if isinstance(getattr(c, f.name), np.ndarray)
-                                   and getattr(c, f.name).shape == c.speed_kmh.shape}
+        changes: dict[str, Any] = {name: getattr(c, name)[index] for name in names}
         cases.append(replace(c, **changes))
     return SweepResult(r.case, r.derived, r.speed_kmh[index], cases)
 
@@ -573,7 +643,12 @@ def _sweep_state(case: Case, d: Derived, v: FloatArray) -> SweepResult:
     results: list[CaseResult] = []
     if enabled and v.size:
         at_r = _enabled_loads(d.coupling, [i - 1 for i, _ in enabled])
-        sol = _solve_grid(case, d, [c for _, c in enabled], v, _curve_of(case, d), at_r)
+        couplings = [c for _, c in enabled]
+        if case.twist.enabled:  # the uniform curve and the twisted track in one solve
+            sol, sol_twist = _solve_grid_twists(case, d, couplings, v, _curve_of(case, d), at_r,
+                                                (0.0, twist.unloading_kN(case)))
+        else:
+            sol, sol_twist = _solve_grid(case, d, couplings, v, _curve_of(case, d), at_r), None
         eq, wh = sol.eq, sol.wheels
         shape = (len(enabled), v.size)
         per_case = (len(enabled), 1)
@@ -613,7 +688,7 @@ def _sweep_state(case: Case, d: Derived, v: FloatArray) -> SweepResult:
         full["several_states"] = _rows(sol.several, shape)
         full["Y1_other_kN"] = _rows(sol.other_y1, shape)
         full["YQ_flange_other"] = _rows(sol.other_yq_flange, shape)
-        full.update(_twisted(case, d, sol, [c for _, c in enabled], v, at_r, shape, [n for n, _ in enabled]))
+        full.update(_twisted(case, d, sol_twist, v, shape, [n for n, _ in enabled]))
         # after the check: BG is NaN (no lever) where the geometry gives no buffer force
         full.update((key, _rows(at_r.quantity(key).reshape(per_case), shape)) for key in coupling.QUANTITY_FIELDS)
         for k, (number, c) in enumerate(enabled):
@@ -622,18 +697,16 @@ def _sweep_state(case: Case, d: Derived, v: FloatArray) -> SweepResult:
     return SweepResult(case, d, v, results)
 
 
-def _twisted(case: Case, d: Derived, uniform: _Solution, couplings: Sequence[CouplingCase], v: FloatArray,
-             at_r: coupling.CouplingLoads, shape: tuple[int, ...], numbers: list[int]) -> dict[str, npt.NDArray[Any]]:
-    """The twisted track's arrays of one load state (docs/method.md, "Twisted track"): solved
-    in a second equilibrium with the twist's wheel loads where twist.enabled, else NaN."""
+def _twisted(case: Case, d: Derived, sol: _Solution | None, v: FloatArray, shape: tuple[int, ...],
+             numbers: list[int]) -> dict[str, npt.NDArray[Any]]:
+    """The twisted track's arrays of one load state (docs/method.md, "Twisted track"): ``sol``,
+    the equilibrium with the twist's wheel loads where twist.enabled, else NaN."""
     names = ("Q_e1_twist_kN", "dQ_Q0_twist", "YQ_flange_twist", "margin_yq_twist", "margin_unloading_twist")
-    if not case.twist.enabled:
+    if sol is None:
         out = {name: np.full(shape, np.nan) for name in names}
         out["twist_admissible"] = np.zeros(shape, bool)
         out["YQ_flange_twist_wheel"] = out["YQ_flange_twist_end"] = np.full(shape, "")
         return out
-    dq_t = twist.unloading_kN(case)
-    sol = _solve_grid(case, d, couplings, v, _curve_of(case, d), at_r, dq_t)
     q0 = d.wheel_load_kN
     q_e1 = np.asarray(sol._q_e)  # axle 1's exterior wheel in every wind direction computed (T3)
     if sol.n_dir > 1:  # the smaller load of the two wind directions
@@ -696,13 +769,11 @@ def _merged(a: SweepResult, b: SweepResult) -> SweepResult:
     v = np.concatenate((a.speed_kmh, b.speed_kmh))
     order = np.argsort(v, kind="stable")
     n = v.size
+    names = _speed_fields(a.cases[0]) if a.cases else []
     cases = []
     for ca, cb in zip(a.cases, b.cases, strict=True):
-        changes: dict[str, Any] = {}
-        for f in fields(CaseResult):
-            x = getattr(ca, f.name)
-            if isinstance(x, np.ndarray) and x.shape == ca.speed_kmh.shape:
-                changes[f.name] = np.concatenate((x, getattr(cb, f.name)))[order]
+        changes: dict[str, Any] = {name: np.concatenate((getattr(ca, name), getattr(cb, name)))[order]
+                                   for name in names}
         cases.append(replace(ca, **changes))
     assert all(c.speed_kmh.size == n for c in cases)
     return SweepResult(a.case, a.derived, v[order], cases)
