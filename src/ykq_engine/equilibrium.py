@@ -453,18 +453,29 @@ def _extra_roots(ev: _Evaluator, shape: tuple[int, ...], finite: BoolArray, scan
         inner = np.asarray(SCAN_FRACTIONS[1:-1])
         size = max(1, int(np.prod(shape)))
         batch = inner.size if scan_states is not None else max(1, SCAN_BATCH_ELEMENTS // size)
-        positive = np.empty((len(SCAN_FRACTIONS),) + shape, bool)  # > 0 at each node (NaN: no)
-        nan_at = np.empty((len(SCAN_FRACTIONS),) + shape, bool)
-        positive[0], nan_at[0] = f_lo > 0.0, np.isnan(f_lo)
+        positive = [np.broadcast_to(f_lo > 0.0, shape)]  # > 0 at each node (NaN: no)
+        nan_at = [np.broadcast_to(np.isnan(f_lo), shape)]
         for k in range(0, inner.size, batch):  # several nodes in one evaluation: a leading axis
             p_t = _inner_nodes(lo, hi, shape, k, k + batch)
             alpha, w = ev.scan_terms(p_t, **{kw: y_held}, states=None if scan_states is None else scan_states[i])
             v = alpha + w
-            positive[1 + k:1 + k + p_t.shape[0]], nan_at[1 + k:1 + k + p_t.shape[0]] = v > 0.0, np.isnan(v)
-        positive[-1], nan_at[-1] = f_hi > 0.0, np.isnan(f_hi)
-        crossing = positive[:-1] & ~positive[1:] & ~nan_at[1:]  # > 0 to <= 0: a stable root between
-        for j in np.flatnonzero(crossing.reshape(len(SCAN_FRACTIONS) - 1, -1).any(axis=1)):
-            cross = crossing[j] & finite
+            positive.extend(np.broadcast_to(v > 0.0, p_t.shape[:1] + shape))
+            nan_at.extend(np.broadcast_to(np.isnan(v), p_t.shape[:1] + shape))
+        positive.append(np.broadcast_to(f_hi > 0.0, shape))
+        nan_at.append(np.broadcast_to(np.isnan(f_hi), shape))
+        # > 0 to <= 0 between two nodes: a stable root between; on a small grid (the nodes
+        # evaluated at once) found for every interval in one operation, else interval by interval
+        crossing: BoolArray | None = None
+        intervals: Sequence[int] = range(len(positive) - 1)
+        if scan_states is not None:
+            pos, nan = np.stack(positive), np.stack(nan_at)
+            crossing = pos[:-1] & ~pos[1:] & ~nan[1:]
+            intervals = np.flatnonzero(crossing.reshape(len(positive) - 1, -1).any(axis=1)).tolist()
+        for j in intervals:
+            cross = positive[j] & ~positive[j + 1] & ~nan_at[j + 1] if crossing is None else crossing[j]
+            if not cross.any():
+                continue
+            cross = cross & finite
             a, b = (np.broadcast_to(lo + (hi - lo) * SCAN_FRACTIONS[i], shape) for i in (j, j + 1))
             cross &= ~((main_p >= a) & (main_p <= b))  # not the main root's interval (NaN: none)
             if not np.any(cross):
