@@ -50,8 +50,10 @@ def main():
         n = ykq_engine.sweep(case).assessment_results[0].speed_kmh.size
         print(f"full assessment, {variant:<10} 4 cases x 3 coupling ends, {n} verdict speeds: "
               f"median {t * 1e3:7.2f} ms  (goal < 16 ms)")
-    # the twisted-track load case enabled (the paper case on EN 14363's test twist): a second
-    # solve per load state, and the limiting twist (a bisection of one solve per step) in the verdict
+    # the twisted-track load case enabled (the paper case on EN 14363's test twist): solved with
+    # the uniform curve in one solve per load state, and the limiting twist in the verdict (a
+    # bracketing search on the speeds of the largest Y/Q, each step one solve, checked by one
+    # solve over every verdict speed)
     twisted = ykq_engine.paper_case().set("twist.enabled", True)
     t = median_time(lambda: ykq_engine.sweep(twisted), args.repeat)
     print(f"paper sweep, twisted    4 cases x 22 speeds: median {t * 1e3:7.2f} ms  (goal < 5 ms; aim 0.3 ms)")

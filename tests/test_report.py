@@ -422,7 +422,8 @@ def test_the_twisted_track_in_the_workbook(paper_book):
     lt = c4.limiting_twist
     assert (f"limiting twist: twisted Y/Q reaches its limit at {lt.yq_per_mille:.3f} \u2030, dQ/Q0 at "
             f"{lt.unloading_per_mille:.3f} \u2030 (empty wagon)") in texts
-    assert "limiting twist: twisted Y/Q reaches its limit at 3.801 \u2030, dQ/Q0 at 9.957 \u2030 (empty wagon)" in texts
+    # 3.7997 per mille (3.800; the search's tolerance, 0.005 kN of dQ_t, is 0.002 per mille)
+    assert "limiting twist: twisted Y/Q reaches its limit at 3.800 \u2030, dQ/Q0 at 9.957 \u2030 (empty wagon)" in texts
     assert "verdict: FAIL (3 of 4 coupling cases pass); the twisted track exceeds its limits in (4)" in texts
     assert report.TWIST_GOVERNS not in texts  # (4): the Y/Q limit 0.876/0.8 is used more than 1.249/1.2
     summary = next(t for t in texts if t.startswith("Twisted track: "))

@@ -85,6 +85,23 @@ def test_the_search_on_the_peak_speeds_finds_the_full_searchs_limiting_twist(nam
         assert np.all(np.isfinite(fast)) and not any(why_fast)
 
 
+@pytest.mark.parametrize("name", ["paper", "consistent, worst wind", "a soft suspension"])
+def test_the_limiting_twist_is_the_crossing_to_the_searchs_tolerance(name, monkeypatch):
+    """The answer against the same search over every speed run to 1e-7 kN: within
+    BISECTION_TOL_KN of the crossing (the paper case: 8.4262, 6.8798, 5.3374, 3.7997 per mille)."""
+    case = _search_cases()[name]
+    r = ykq_engine.sweep(case).assessment_results[0]
+    k_t = twist.stiffness_kN_per_mille(case)
+    found, _ = twist_limit._yq_unloading(r, k_t)
+    tol = twist_limit.BISECTION_TOL_KN
+    monkeypatch.setattr(twist_limit, "BISECTION_TOL_KN", 1e-7)
+    monkeypatch.setattr(twist_limit, "YQ_TOL", 1e-12)
+    tight, _ = twist_limit._yq_unloading(r, k_t, subset=False)
+    np.testing.assert_allclose(found, tight, rtol=0.0, atol=tol)
+    if name == "paper":
+        np.testing.assert_allclose(tight / k_t, [8.4262, 6.8798, 5.3374, 3.7997], rtol=0.0, atol=1e-4)
+
+
 def test_a_subset_that_misses_the_peak_goes_on_over_every_speed(monkeypatch):
     """Where the largest Y/Q over every speed is not on the subset's speeds (here: standstill
     only, where it is smallest), the check over every speed exceeds the limit at the subset's

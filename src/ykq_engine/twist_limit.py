@@ -211,9 +211,10 @@ def _search(fn: Callable[[FloatArray], FloatArray], lo: FloatArray, hi: FloatArr
         v_lo, v_hi = np.take_along_axis(fs, (up - 1)[:, None], 1)[:, 0], np.take_along_axis(fs, up[:, None], 1)[:, 0]
         lo, f_lo = np.where(active, x_lo, lo), np.where(active, v_lo, f_lo)
         hi, f_hi = np.where(active, x_hi, hi), np.where(active, v_hi, f_hi)
-        # a crossing found to within YQ_TOL of the limit ends it (dY/Q per kN is about 0.02)
+        # a crossing found to within YQ_TOL of the limit ends it (dY/Q per kN is about 0.02),
+        # unless the bracket is narrow enough already (its false position is closer)
         for x_end, v_end in ((x_hi, v_hi), (x_lo, v_lo)):
-            done = active & (np.abs(v_end) <= YQ_TOL) & (lo < hi)
+            done = active & (np.abs(v_end) <= YQ_TOL) & (hi - lo > BISECTION_TOL_KN)
             lo, hi = np.where(done, x_end, lo), np.where(done, x_end, hi)
         active &= ~(f_hi < 0.0)  # not reached up to ``hi``
     with np.errstate(divide="ignore", invalid="ignore"):

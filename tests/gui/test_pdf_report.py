@@ -263,7 +263,8 @@ def test_the_twisted_track_report(tmp_path, capsys):
     every = " ".join(pages)
     # the first page: the twisted track beside each case's worst Y/Q
     assert f"Y/Q flange {yq_t.value:.3f}; limiting twist {c4.limiting_twist.per_mille:.3f} ‰" in pages[0]
-    assert "Y/Q flange 1.249; limiting twist 3.801 ‰" in pages[0]
+    # 3.7997 ‰ (3.800; the search's tolerance, 0.005 kN of dQ_t, is 0.002 ‰)
+    assert "Y/Q flange 1.249; limiting twist 3.800 ‰" in pages[0]
     assert "twist 4.222 ‰, ΔQ_t = 9.500 kN on axle 1 exterior and axle 2 interior" in pages[0]
     # its own page: what it rests on, per case Y/Q, dQ/Q0, limits, margins, limiting twists
     page = next(p for p in pages if p.startswith("Twisted track Twisted track: twist 4.222 ‰ (EN 14363's test twist"))
@@ -276,7 +277,7 @@ def test_the_twisted_track_report(tmp_path, capsys):
            f"{lt.yq_per_mille:.3f} {lt.unloading_per_mille:.3f} EXCEEDED")
     assert row in page
     assert ("(4) maximum initial screw tightening 1.249 42.19 axle 2 interior wheel, rear end angled 1.200 -0.049 "
-            "0.300 0.600 +0.300 3.801 9.957 EXCEEDED") in page
+            "0.300 0.600 +0.300 3.800 9.957 EXCEEDED") in page
     assert "verdict: FAIL (3 of 4 coupling cases pass); the twisted track exceeds its limits in (4)" in page
     assert "Dotted: the flanging wheel's Y/Q on twisted track" in every
     # the verdict table holds the twisted-track checks too
