@@ -9,7 +9,7 @@ assessment quantities (docs/method.md: "Contact states", "Wheel forces", "Wind d
 from __future__ import annotations
 
 import functools
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
@@ -379,8 +379,7 @@ class _Solution:
         if self.g is not None:
             first_bad = np.where(self.pick(bad), self.g, 1 - self.g)  # the reported one if it is bad
             names = np.array(["wind towards the exterior: ", "wind towards the interior: "])
-            msg = np.where(bad[0] | bad[1], np.char.add(names[first_bad], self.pick(msg, first_bad)),
-                           self.pick(msg))
+            msg = _where_joined(bad[0] | bad[1], names[first_bad], self.pick(msg, first_bad), self.pick(msg))
             bad = bad[0] | bad[1]
         if self.n_end == 1:
             return msg
@@ -388,58 +387,204 @@ class _Solution:
         out = msg_e[0]
         for k in range(self.n_end - 1, 0, -1):  # the first end that is not assessable names itself
             end_text = f"{coupling.END_TEXT[self.ends[k]]}: "
-            out = np.where(bad_e[k] & ~bad_e[0], np.char.add(end_text, msg_e[k]), out)
-        return np.where(bad_e[0] & (self.n_end > 1), np.char.add(f"{coupling.END_TEXT[self.ends[0]]}: ", out), out)
+            out = _where_joined(bad_e[k] & ~bad_e[0], end_text, msg_e[k], out)
+        return _where_joined(bad_e[0] & (self.n_end > 1), f"{coupling.END_TEXT[self.ends[0]]}: ", out, out)
+
+
+def _where_joined(where: BoolArray, prefix: str | StrArray, text: StrArray, other: StrArray) -> StrArray:
+    """The strings of np.where(where, np.char.add(prefix, text), other), joined only where
+    ``where`` holds (usually nowhere: then ``other`` itself)."""
+    where = np.asarray(where)
+    if not np.any(where):
+        return other
+    shape = np.broadcast_shapes(where.shape, np.shape(prefix), np.shape(text), np.shape(other))
+    empty = np.char.add(np.asarray(prefix).ravel()[:0], np.asarray(text).ravel()[:0])
+    out: StrArray = np.array(np.broadcast_to(other, shape), dtype=np.result_type(empty.dtype, np.asarray(other).dtype))
+    at = np.broadcast_to(where, shape)
+    out[at] = np.char.add(np.broadcast_to(prefix, shape)[at], np.broadcast_to(text, shape)[at])
+    return out
 
 
 def _solve_grid(case: Case, d: Derived, couplings: Sequence[CouplingCase], speed_kmh: FloatLike, at: Curve,
                 couplings_at: coupling.CouplingLoads, twist_dq_kN: float | FloatArray | None = None) -> _Solution:
+    """Every coupling case at every speed on the curve ``at`` (``_solved``), as a ``_Solution``."""
+    return _Solution(*_solved(case, d, couplings, speed_kmh, at, couplings_at, twist_dq_kN))
+
+
+def _solve_grid_twists(case: Case, d: Derived, couplings: Sequence[CouplingCase], speed_kmh: FloatLike, at: Curve,
+                       couplings_at: coupling.CouplingLoads, twist_dq_kN: Sequence[float]) -> list[_Solution]:
+    """``_solve_grid`` on twisted track at each unloading of ``twist_dq_kN`` (0: the uniform
+    curve, bit for bit), the unloadings on an axis of their own of one solve (its fixed cost
+    paid once), split into one solution per unloading."""
+    dq = np.asarray(twist_dq_kN, dtype=float)[None, :]  # every coupling case alike
+    f_cn, f_v_shown, f_v_eq, q_e, q_i, eq, n_dir, ends, q_axle2 = _solved(case, d, couplings, speed_kmh, at,
+                                                                           couplings_at, dq)
+    axis = -eq.P1_kN.ndim + (2 if n_dir > 1 else 1)  # the unloadings' axis, after the coupling axis
+    out = []
+    for j in range(dq.shape[1]):
+        take = _Taken(axis, j)
+        assert q_axle2 is not None
+        out.append(_Solution(f_cn, take(f_v_shown), take(f_v_eq), take(q_e), take(q_i), take.equilibrium(eq), n_dir,
+                             ends, q_axle2=(take(q_axle2[0]), take(q_axle2[1]))))
+    return out
+
+
+def _solved(case: Case, d: Derived, couplings: Sequence[CouplingCase], speed_kmh: FloatLike, at: Curve,
+            couplings_at: coupling.CouplingLoads, twist_dq_kN: float | FloatArray | None = None
+            ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, equilibrium.Equilibrium, int,
+                       tuple[str, ...], tuple[FloatArray, FloatArray] | None]:
     """Every coupling case at every speed on the curve ``at`` (one radius or an array of radii),
     in every wind direction the case's track.wind_direction asks for (one, or two for 'worst':
     a leading axis) and at every coupling end method.coupling_model asks for (stacked on the
     coupling axis). ``couplings_at``: the coupling forces of ``couplings`` on that curve.
-    ``twist_dq_kN``: the twisted track's wheel unloading dQ_t (a float, or one per coupling
-    case), docs/method.md "Twisted track"; None: the uniform curve."""
+    ``twist_dq_kN``: the twisted track's wheel unloading dQ_t (docs/method.md "Twisted track"):
+    a float, or an array (n_couplings, *extra) of unloadings per coupling case (the solution's
+    arrays then have the axes ``extra`` between the coupling axis and the speeds'); None: the
+    uniform curve. Returns the arguments of ``_Solution``."""
     t, w = case.track, case.wagon
     f_cn = forces.uncompensated_centrifugal_kN(speed_kmh, at.radius_m, mm_to_m(at.cant_mm), t.half_gauge_m,
                                                d.suspended_mass_t, w.flexibility)  # eq. (23)
     signs = wind.signs(case, f_cn)  # (n_directions, *shape of f_cn)
     n_dir = signs.shape[0]
-    # (n_ends * n_couplings, *radius shape) against the speeds: eq. (19) / (CG10), and (CG11)
-    shape = (len(couplings),) + (1,) * (np.ndim(f_cn) - couplings_at.radius_m.ndim) + couplings_at.radius_m.shape
+    dq_t = None if twist_dq_kN is None else np.asarray(twist_dq_kN, dtype=float)
+    per_case = dq_t is not None and dq_t.ndim > 0
+    extra = dq_t.shape[1:] if dq_t is not None and per_case else ()
+    # (n_couplings, *radius shape) against the speeds: eq. (19) / (CG10), and (CG11)
+    shape = (len(couplings),) + (1,) * (len(extra) + np.ndim(f_cn) - couplings_at.radius_m.ndim) \
+        + couplings_at.radius_m.shape
     end_loads = couplings_at.end_loads()
     ends = tuple(e for e, _, _ in end_loads)
-    m_tlc = np.concatenate([np.broadcast_to(m, couplings_at.moment_one_end_kNm.shape).reshape(shape)
-                            for _, m, _ in end_loads])
+    # the ends stacked on the coupling axis (end-major); with an unloading per coupling case on
+    # an axis of their own, (n_ends, n_couplings, ...), so that the creep forces (which do not
+    # depend on the end) are computed once for all ends (``_EndMajor`` stacks them after)
+    join = np.stack if per_case else np.concatenate
+    m_tlc = join([np.broadcast_to(m, couplings_at.moment_one_end_kNm.shape).reshape(shape) for _, m, _ in end_loads])
     f_c = None
     if any(fc is not None for _, _, fc in end_loads):
-        f_c = np.concatenate([np.zeros(shape) if fc is None else fc.reshape(shape) for _, _, fc in end_loads])
+        f_c = join([np.zeros(shape) if fc is None else fc.reshape(shape) for _, _, fc in end_loads])
     if n_dir > 1:  # a leading axis of wind directions: (n_dir, 1, *shape) against (n_couplings, *shape)
-        f_cn_d, signs = f_cn[None, None], signs[:, None]
+        lead = (1,) * (np.ndim(m_tlc) - np.ndim(f_cn))
+        f_cn_d, signs = f_cn.reshape((1,) + lead + f_cn.shape), signs.reshape((n_dir,) + lead + f_cn.shape)
     else:
         f_cn_d, signs = f_cn, signs[0]
     f_v_shown, f_v_eq, dq, q_e, q_i = loads(case, d, f_cn_d, signs)
-    if twist_dq_kN is not None:  # (T3), (T4): the twist's unloading on top of dQ, per axle
-        dq_t = np.asarray(twist_dq_kN, dtype=float)
-        if dq_t.ndim:  # one per coupling case: on the coupling axis, every end
-            dq_t = np.tile(dq_t, len(ends)).reshape((-1,) + (1,) * (len(shape) - 1))
+    if dq_t is not None:  # (T3), (T4): the twist's unloading on top of dQ, per axle
+        if per_case:  # one per coupling case (and ``extra``): against the speeds
+            dq_t = dq_t.reshape(dq_t.shape + (1,) * np.ndim(f_cn))
         ax1, ax2 = twist.axle_loads(q_e, q_i, dq, dq_t, d.wheel_load_kN, t.half_gauge_m)
         eq = equilibrium.solve(model(case, d, at), f_cn_d + f_v_eq, m_tlc, ax1[0], ax1[1], ax1[2], f_c, axle2=ax2)
-        return _Solution(f_cn, f_v_shown, f_v_eq, ax1[0], ax1[1], eq, n_dir, ends, q_axle2=ax2[:2])
+        q: list[FloatArray] = [f_v_shown, f_v_eq, ax1[0], ax1[1], ax2[0], ax2[1]]
+        if per_case:
+            stack = _EndMajor(len(shape) - 1, len(ends))
+            eq, q = stack.equilibrium(eq), [stack(x) for x in q]
+        return f_cn, q[0], q[1], q[2], q[3], eq, n_dir, ends, (q[4], q[5])
     eta = creep.load_offset_m(dq, d.wheel_load_kN, t.half_gauge_m)  # eq. (7)
     eq = equilibrium.solve(model(case, d, at), f_cn_d + f_v_eq, m_tlc, q_e, q_i, eta, f_c)
-    return _Solution(f_cn, f_v_shown, f_v_eq, q_e, q_i, eq, n_dir, ends)
+    return f_cn, f_v_shown, f_v_eq, q_e, q_i, eq, n_dir, ends, None
 
 
-def twisted_flange_yq(r: SweepResult, dq_t_kN: FloatLike) -> tuple[FloatArray, BoolArray]:
-    """(flanging-wheel Y/Q, admissible), each (n_cases, n_speeds), of the coupling cases of ``r``
-    (one load state) at its speeds on twisted track with the unloading ``dq_t_kN`` (one per
-    coupling case): one solve for every case (``twist_limit.limiting_twists``)."""
+class _EndMajor:
+    """Arrays of the layout ([n_dir,] n_ends, n_couplings, *rest) as the end-major one
+    ([n_dir,] n_ends * n_couplings, *rest) the solution reads (the ends stacked on the coupling
+    axis); ``rest_ndim``: the number of the axes ``rest``. An array that does not reach the
+    coupling axis stays as it is; one without the ends' axis gets it (the same for every end)."""
+
+    def __init__(self, rest_ndim: int, n_ends: int) -> None:
+        self.rest_ndim, self.n_ends = rest_ndim, n_ends
+
+    def __call__(self, x: npt.ArrayLike) -> npt.NDArray[Any]:
+        x = np.asarray(x)
+        if x.ndim <= self.rest_ndim:  # no coupling axis
+            return x
+        if x.ndim == self.rest_ndim + 1:  # the coupling axis without the ends'
+            x = x[None]
+        k = x.ndim - self.rest_ndim - 2  # the ends' axis
+        if x.shape[k] == 1 and x.shape[k + 1] == 1:
+            return x.reshape(x.shape[:k] + (1,) + x.shape[k + 2:])
+        if x.shape[k] != self.n_ends:
+            x = np.broadcast_to(x, x.shape[:k] + (self.n_ends,) + x.shape[k + 1:])
+        return x.reshape(x.shape[:k] + (-1,) + x.shape[k + 2:])
+
+    def equilibrium(self, eq: equilibrium.Equilibrium) -> equilibrium.Equilibrium:
+        """``eq`` with every array end-major (the axle states' fields when first read)."""
+        values: dict[str, Any] = {}
+        for f in fields(equilibrium.Equilibrium):
+            v = getattr(eq, f.name)
+            if isinstance(v, axle.AxleState):
+                values[f.name] = _MappedAxle(v, self)
+            elif f.name == "alternatives":  # compact arrays over ``where`` in C order: unchanged
+                values[f.name] = tuple(replace(a, where=self(a.where)) for a in v)
+            else:
+                values[f.name] = self(v)
+        return equilibrium.Equilibrium(**values)
+
+
+class _MappedAxle(axle.AxleState):
+    """The AxleState whose fields are ``fn`` of another one's, each built when first read. Not
+    for ``dataclasses.replace``."""
+
+    def __init__(self, source: axle.AxleState, fn: Callable[[npt.ArrayLike], FloatArray]) -> None:  # noqa: D107
+        object.__setattr__(self, "_mapped", (source, fn))
+
+    def __getattr__(self, name: str) -> FloatArray:  # a field not built yet
+        if name not in axle.AXLE_FIELDS:
+            raise AttributeError(name)
+        source, fn = self.__dict__["_mapped"]
+        x: FloatArray = fn(getattr(source, name))
+        object.__setattr__(self, name, x)
+        return x
+
+
+class _Taken:
+    """Arrays at index ``index`` of the axis ``axis`` (negative: from the last), the axis
+    dropped; an array that does not reach it stays as it is, one of length 1 there gives its
+    only entry."""
+
+    def __init__(self, axis: int, index: int) -> None:
+        self.axis, self.index = axis, index
+
+    def __call__(self, x: npt.ArrayLike) -> npt.NDArray[Any]:
+        x = np.asarray(x)
+        if x.ndim < -self.axis:
+            return x
+        out: npt.NDArray[Any] = x.take(self.index if x.shape[self.axis] > 1 else 0, axis=self.axis)
+        return out
+
+    def equilibrium(self, eq: equilibrium.Equilibrium) -> equilibrium.Equilibrium:
+        """``eq`` at the index (the axle states' fields when first read; an alternative state's
+        numbers, compact over its points in C order, those of the points at the index)."""
+        values: dict[str, Any] = {}
+        for f in fields(equilibrium.Equilibrium):
+            v = getattr(eq, f.name)
+            if isinstance(v, axle.AxleState):
+                values[f.name] = _MappedAxle(v, self)
+            elif f.name == "alternatives":
+                alternatives = []
+                for a in v:
+                    at = np.nonzero(a.where)[a.where.ndim + self.axis] == self.index
+                    if np.any(at):
+                        alternatives.append(replace(a, where=self(a.where), **{
+                            g.name: getattr(a, g.name)[at] for g in fields(a)
+                            if g.name not in ("configuration", "where")}))
+                values[f.name] = tuple(alternatives)
+            else:
+                values[f.name] = self(v)
+        return equilibrium.Equilibrium(**values)
+
+
+def twisted_flange_yq(r: SweepResult, dq_t_kN: FloatLike, speed_index: npt.ArrayLike | None = None
+                      ) -> tuple[FloatArray, BoolArray]:
+    """(flanging-wheel Y/Q, admissible), each (n_cases, *extra, n_speeds), of the coupling cases
+    of ``r`` (one load state) at its speeds (or those of ``speed_index``) on twisted track with
+    the unloadings ``dq_t_kN``, (n_cases, *extra): one solve for every case and unloading
+    (``twist_limit.limiting_twists``). A point's numbers do not depend on the others solved."""
     case, d = r.case, r.derived
     index = [c.number - 1 for c in r.cases]
-    sol = _solve_grid(case, d, [case.couplings[i] for i in index], r.speed_kmh, _curve_of(case, d),
-                      _enabled_loads(d.coupling, index), np.asarray(dq_t_kN, dtype=float))
-    shape = (len(index), r.speed_kmh.size)
+    v = r.speed_kmh if speed_index is None else r.speed_kmh[np.asarray(speed_index, dtype=int)]
+    dq_t = np.asarray(dq_t_kN, dtype=float)
+    sol = _solve_grid(case, d, [case.couplings[i] for i in index], v, _curve_of(case, d),
+                      _enabled_loads(d.coupling, index), dq_t)
+    shape = dq_t.shape + v.shape
     return np.broadcast_to(sol.yq_flange, shape), np.broadcast_to(sol.admissible, shape)
 
 
@@ -474,17 +619,23 @@ def _table_and_verdict_grid(case: Case, d: Derived, v: FloatArray) -> SweepResul
     both = np.union1d(grid, v)
     full = _sweep_state(case, d, both)
     table = _rows_at(full, np.searchsorted(both, v))
-    return replace(table, verdict_grid=_rows_at(full, np.searchsorted(both, grid)))
+    # the table's speeds above V_max are not the verdict's; else the verdict's speeds are all
+    return replace(table, verdict_grid=full if both.size == grid.size else _rows_at(full, np.searchsorted(both, grid)))
+
+
+def _speed_fields(c: CaseResult) -> list[str]:
+    """The names of the fields of ``c`` that are arrays over its speeds."""
+    n = c.speed_kmh.shape
+    return [f.name for f in fields(CaseResult) if isinstance(x := getattr(c, f.name), np.ndarray) and x.shape == n]
 
 
 def _rows_at(r: SweepResult, index: npt.ArrayLike) -> SweepResult:
     """``r`` at the speeds ``r.speed_kmh[index]``."""
     index = np.asarray(index, dtype=int)
+    names = _speed_fields(r.cases[0]) if r.cases else []
     cases = []
     for c in r.cases:
-        changes: dict[str, Any] = {f.name: getattr(c, f.name)[index] for f in fields(CaseResult)
-                                   if isinstance(getattr(c, f.name), np.ndarray)
-                                   and getattr(c, f.name).shape == c.speed_kmh.shape}
+        changes: dict[str, Any] = {name: getattr(c, name)[index] for name in names}
         cases.append(replace(c, **changes))
     return SweepResult(r.case, r.derived, r.speed_kmh[index], cases)
 
@@ -495,7 +646,12 @@ def _sweep_state(case: Case, d: Derived, v: FloatArray) -> SweepResult:
     results: list[CaseResult] = []
     if enabled and v.size:
         at_r = _enabled_loads(d.coupling, [i - 1 for i, _ in enabled])
-        sol = _solve_grid(case, d, [c for _, c in enabled], v, _curve_of(case, d), at_r)
+        couplings = [c for _, c in enabled]
+        if case.twist.enabled:  # the uniform curve and the twisted track in one solve
+            sol, sol_twist = _solve_grid_twists(case, d, couplings, v, _curve_of(case, d), at_r,
+                                                (0.0, twist.unloading_kN(case)))
+        else:
+            sol, sol_twist = _solve_grid(case, d, couplings, v, _curve_of(case, d), at_r), None
         eq, wh = sol.eq, sol.wheels
         shape = (len(enabled), v.size)
         per_case = (len(enabled), 1)
@@ -535,7 +691,7 @@ def _sweep_state(case: Case, d: Derived, v: FloatArray) -> SweepResult:
         full["several_states"] = _rows(sol.several, shape)
         full["Y1_other_kN"] = _rows(sol.other_y1, shape)
         full["YQ_flange_other"] = _rows(sol.other_yq_flange, shape)
-        full.update(_twisted(case, d, sol, [c for _, c in enabled], v, at_r, shape, [n for n, _ in enabled]))
+        full.update(_twisted(case, d, sol_twist, v, shape, [n for n, _ in enabled]))
         # after the check: BG is NaN (no lever) where the geometry gives no buffer force
         full.update((key, _rows(at_r.quantity(key).reshape(per_case), shape)) for key in coupling.QUANTITY_FIELDS)
         for k, (number, c) in enumerate(enabled):
@@ -544,18 +700,16 @@ def _sweep_state(case: Case, d: Derived, v: FloatArray) -> SweepResult:
     return SweepResult(case, d, v, results)
 
 
-def _twisted(case: Case, d: Derived, uniform: _Solution, couplings: Sequence[CouplingCase], v: FloatArray,
-             at_r: coupling.CouplingLoads, shape: tuple[int, ...], numbers: list[int]) -> dict[str, npt.NDArray[Any]]:
-    """The twisted track's arrays of one load state (docs/method.md, "Twisted track"): solved
-    in a second equilibrium with the twist's wheel loads where twist.enabled, else NaN."""
+def _twisted(case: Case, d: Derived, sol: _Solution | None, v: FloatArray, shape: tuple[int, ...],
+             numbers: list[int]) -> dict[str, npt.NDArray[Any]]:
+    """The twisted track's arrays of one load state (docs/method.md, "Twisted track"): ``sol``,
+    the equilibrium with the twist's wheel loads where twist.enabled, else NaN."""
     names = ("Q_e1_twist_kN", "dQ_Q0_twist", "YQ_flange_twist", "margin_yq_twist", "margin_unloading_twist")
-    if not case.twist.enabled:
+    if sol is None:
         out = {name: np.full(shape, np.nan) for name in names}
         out["twist_admissible"] = np.zeros(shape, bool)
         out["YQ_flange_twist_wheel"] = out["YQ_flange_twist_end"] = np.full(shape, "")
         return out
-    dq_t = twist.unloading_kN(case)
-    sol = _solve_grid(case, d, couplings, v, _curve_of(case, d), at_r, dq_t)
     q0 = d.wheel_load_kN
     q_e1 = np.asarray(sol._q_e)  # axle 1's exterior wheel in every wind direction computed (T3)
     if sol.n_dir > 1:  # the smaller load of the two wind directions
@@ -618,13 +772,11 @@ def _merged(a: SweepResult, b: SweepResult) -> SweepResult:
     v = np.concatenate((a.speed_kmh, b.speed_kmh))
     order = np.argsort(v, kind="stable")
     n = v.size
+    names = _speed_fields(a.cases[0]) if a.cases else []
     cases = []
     for ca, cb in zip(a.cases, b.cases, strict=True):
-        changes: dict[str, Any] = {}
-        for f in fields(CaseResult):
-            x = getattr(ca, f.name)
-            if isinstance(x, np.ndarray) and x.shape == ca.speed_kmh.shape:
-                changes[f.name] = np.concatenate((x, getattr(cb, f.name)))[order]
+        changes: dict[str, Any] = {name: np.concatenate((getattr(ca, name), getattr(cb, name)))[order]
+                                   for name in names}
         cases.append(replace(ca, **changes))
     assert all(c.speed_kmh.size == n for c in cases)
     return SweepResult(a.case, a.derived, v[order], cases)
