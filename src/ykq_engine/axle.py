@@ -10,7 +10,7 @@ from typing import TypeAlias
 
 import numpy as np
 
-from . import contact_mechanics as contact, creep
+from . import contact_mechanics, creep
 from .arrays import FloatArray, FloatLike
 from .profiles.delta_r import Profile, wheel_delta_r_mm
 from .units import mm_to_m
@@ -66,8 +66,8 @@ LoadTerms: TypeAlias = tuple[tuple[FloatArray, FloatArray], ...]
 def wheel_load_terms(n_e_kN: FloatLike, n_i_kN: FloatLike, friction: tuple[float, float, float]) -> LoadTerms:
     """((N_e^(-1/3), mu_e), (N_i^(-1/3), mu_i)): the parts of the creep forces that depend on the
     wheel loads only, eqs. (14)-(15) (the same for both axles and every polar distance)."""
-    return tuple((contact.load_exponent(n),  # eq. (14)
-                  contact.friction_coefficient(n, friction))  # eq. (15)
+    return tuple((contact_mechanics.load_exponent(n),  # eq. (14)
+                  contact_mechanics.friction_coefficient(n, friction))  # eq. (15)
                  for n in (n_e_kN, n_i_kN))
 
 
@@ -104,7 +104,7 @@ def axle_state(m: Model, p_axle_m: float | FloatArray, y_c_mm: FloatLike, n_e_kN
     forces = []
     # eqs. (9)-(13): the radius-dependent factor of chi of both wheels at once, on the (small)
     # shape of dr
-    factor_e, factor_i = contact.creep_coefficient_factor(_pair(r + dr_e, r + dr_i), m.rail_head_radius_m,
+    factor_e, factor_i = contact_mechanics.creep_coefficient_factor(_pair(r + dr_e, r + dr_i), m.rail_head_radius_m,
                                                           m.shear_modulus_kN_m2, m.poisson_ratio)
     (exp_e, mu_e), (exp_i, mu_i) = wheel_load_terms(n_e_kN, n_i_kN, m.friction) if load_terms is None \
         else load_terms

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import contact_mechanics as contact, curving_geometry as geometry, forces, track
+from . import contact_mechanics, curving_geometry, forces, track
 from .arrays import FloatArray
 from .columns import DERIVED
 from .problems import BEYOND_TABLE1, CROSS_FIELD, SIZE, Problem
@@ -100,7 +100,7 @@ def curve(case: Case, radius_m: float | FloatArray) -> Curve:
     h = t.cant_mm if t.cant_mm is not None else track.cant_mm(radius_m)
     sigma = track.clearance_mm(s, 2.0 * flange_contact_mm(case))  # sigma = c + S
     return Curve(radius_m, h, s, sigma, track.vmax_kmh(radius_m, h, t.cant_deficiency_mm),
-                 geometry.secant_polar_distance_m(w.pitch_m, radius_m, mm_to_m(sigma)))
+                 curving_geometry.secant_polar_distance_m(w.pitch_m, radius_m, mm_to_m(sigma)))
 
 
 #: the load states of a wagon: without and with its payload (wagon.payload_t)
@@ -149,7 +149,7 @@ def derive(case: Case, load_state: str = EMPTY) -> Derived:
         overwidening_mm=float(c.overwidening_mm),
         clearance_mm=float(c.clearance_mm),
         vmax_kmh=float(c.vmax_kmh),
-        p_rope_m=geometry.rope_polar_distance_m(w.pitch_m),
+        p_rope_m=curving_geometry.rope_polar_distance_m(w.pitch_m),
         p_secant_m=float(c.p_secant_m),
         wheel_load_kN=q0_kN,
         suspended_mass_t=g_cs_t,
@@ -222,12 +222,12 @@ def problems(case: Case, d: Derived) -> list[Problem]:
                            f"{lo:g}..{hi:g} mm (add points where the curve bends, or smooth the step)", CROSS_FIELD))
         return out
     radii = case.wagon.wheel_radius_m + mm_to_m(dr)
-    beta = contact.hertz_angle_deg(radii, c.rail_head_radius_m)
-    g = contact.ellipse_ratio(*contact.hertz_mn(beta))
+    beta = contact_mechanics.hertz_angle_deg(radii, c.rail_head_radius_m)
+    g = contact_mechanics.ellipse_ratio(*contact_mechanics.hertz_mn(beta))
     if np.any(beta < 10.0) or np.any(g < 0.1):
         # blame the profile when the nominal wheel radius alone would be inside the tables
-        beta0 = contact.hertz_angle_deg(np.array([case.wagon.wheel_radius_m]), c.rail_head_radius_m)
-        g0 = contact.ellipse_ratio(*contact.hertz_mn(beta0))
+        beta0 = contact_mechanics.hertz_angle_deg(np.array([case.wagon.wheel_radius_m]), c.rail_head_radius_m)
+        g0 = contact_mechanics.ellipse_ratio(*contact_mechanics.hertz_mn(beta0))
         k = int(np.argmin(np.minimum(beta / 10.0, g / 0.1)))
         where = f"beta = {float(beta[k]):.1f} deg, g = {float(g[k]):.3f}: outside Tables 2 and 3 " \
                 "(beta >= 10 deg, g >= 0.1)"
@@ -250,10 +250,10 @@ def problems(case: Case, d: Derived) -> list[Problem]:
                            f"{d.wheel_load_kN:.1f} kN: quasi-static curving does not apply", CROSS_FIELD))
         return out
     qs = np.array([d.wheel_load_kN - dq, d.wheel_load_kN + dq])
-    mu = contact.friction_coefficient(qs, c.friction)
+    mu = contact_mechanics.friction_coefficient(qs, c.friction)
     if np.any(mu <= 0.01) or np.any(mu > 1.5):
         # name the coefficients that differ from the paper's law (all of them), else c0
-        names = [f"contact.friction_c{k}" for k in range(3) if c.friction[k] != contact.PAPER_FRICTION[k]]
+        names = [f"contact.friction_c{k}" for k in range(3) if c.friction[k] != contact_mechanics.PAPER_FRICTION[k]]
         for key in names or ["contact.friction_c0"]:
             out.append(Problem(key, c.friction[int(key[-1])],
                                f"the friction law mu = c0 + c1 Q + c2 Q^2 gives mu = {float(mu.min()):.3f}.."

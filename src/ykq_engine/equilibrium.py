@@ -37,7 +37,7 @@ from typing import Any, TypeAlias, overload
 import numpy as np
 import numpy.typing as npt
 
-from . import curving_geometry as geometry
+from . import curving_geometry
 from .arrays import BoolArray, FloatArray, FloatLike, IntArray
 from .axle import AXLE_FIELDS, AxleState, LoadTerms, Model, axle_state, wheel_load_terms
 from .units import m_to_mm, mm_to_m
@@ -193,7 +193,7 @@ class _Evaluator:
         """(y_c1, y_c2) at polar distance p with axle 1 (default: at the exterior rail) or axle 2
         held: y_c1 - y_c2 = q_A2 = (a/R)(p - a/2), eq. (3)."""
         m = self.m
-        q = m_to_mm(geometry.approach_m(p, m.pitch_m, m.radius_m))  # eq. (3)
+        q = m_to_mm(curving_geometry.approach_m(p, m.pitch_m, m.radius_m))  # eq. (3)
         if y2_mm is not None:
             return y2_mm + q, np.broadcast_to(y2_mm, np.shape(q))
         y1 = np.full(np.shape(p), m.flange_contact_mm) if y1_mm is None else y1_mm
@@ -516,8 +516,8 @@ def _axle1_held(ev: _Evaluator, y1_mm: FloatArray
     Returns (p, contact of axle 2, P1, P2, axle states)."""
     m = ev.m
     a, radius = m.pitch_m, m.radius_m
-    p_ext = geometry.polar_distance_for_approach_m(mm_to_m(y1_mm - m.flange_contact_mm), a, radius)  # eq. (4)
-    p_int = geometry.polar_distance_for_approach_m(mm_to_m(y1_mm - ev.interior_contact_mm), a, radius)
+    p_ext = curving_geometry.polar_distance_for_approach_m(mm_to_m(y1_mm - m.flange_contact_mm), a, radius)  # eq. (4)
+    p_int = curving_geometry.polar_distance_for_approach_m(mm_to_m(y1_mm - ev.interior_contact_mm), a, radius)
     st_ext, st_int = ev.states(p_ext, y1_mm), ev.states(p_int, y1_mm)
     g_ext, g_int = ev.free_residual(p_ext, st_ext), ev.free_residual(p_int, st_int)
     c2 = np.where(g_int > 0.0, INTERIOR, np.where(g_ext < 0.0, EXTERIOR, NO_CONTACT))

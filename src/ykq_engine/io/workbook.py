@@ -326,7 +326,7 @@ def _per_mille(x: float) -> str:
 
 def limiting_twist_text(lt: LimitingTwist) -> str:
     """The limiting twist of a coupling case (``twist_limit.LimitingTwist``) as ``ykq-engine check``
-    words it: "limiting twist: twisted Y/Q reaches its limit at 3.801 \u2030, dQ/Q0 at 9.957 \u2030
+    words it: "limiting twist: twisted Y/Q reaches its limit at 3.800 \u2030, dQ/Q0 at 9.957 \u2030
     (empty wagon)"."""
     yq = _per_mille(lt.yq_per_mille) + (f" ({lt.yq_reason})" if lt.yq_reason else "")
     return (f"limiting twist: twisted Y/Q reaches its limit at {yq}, dQ/Q0 at {_per_mille(lt.unloading_per_mille)} "
