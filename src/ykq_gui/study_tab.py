@@ -194,6 +194,20 @@ def limit_contour(data: np.ndarray, level: float, radii: np.ndarray, speeds: np.
     return (radii[0] + pts[..., 0] * dr).ravel(), (speeds[0] + pts[..., 1] * dv).ravel()
 
 
+#: the line plot's items are stacked by their Z: the curves (and their rings) at 0, 1, ... per
+#: case, the limit lines and their labels above them, the crossings above those
+_LIMIT_Z = 1000.0
+_CROSSING_Z = 2000.0
+
+
+def _hide(item) -> None:
+    """Hide an item of the line plot no longer needed; a label says nothing while hidden."""
+    if item.isVisible():
+        item.setVisible(False)
+        if isinstance(item, pg.TextItem):
+            item.setText("")
+
+
 class StepRunner(QObject):
     """Runs a step generator on the GUI thread, ``SLICE_S`` of steps per turn of the event loop.
     ``finished(value, error)``: value the generator's result (None unless it ended); error None,
@@ -399,6 +413,14 @@ class StudyTab(QWidget):
         lp = self.line_plot.getPlotItem()
         lp.showGrid(x=True, y=True, alpha=0.25)
         self.legend = lp.addLegend(offset=(-10, 10))
+        # the line plot's items, made once and given new data by each draw (``_draw_lines``)
+        self._line_numbers: tuple[int, ...] | None = None  # the coupling cases of the curves
+        self._curves: list[pg.PlotDataItem] = []
+        self._rings: list[pg.PlotDataItem] = []
+        self._legend_texts: list[str] | None = None
+        self._limit_items: dict[str, tuple[pg.PlotDataItem, pg.TextItem]] = {}
+        self._crossings: list[tuple[pg.PlotDataItem, pg.TextItem]] = []
+        self._line_texts: dict[str, str] = {}
         self.map_plot = _named(pg.PlotWidget(), "study.map_plot")
         mp = self.map_plot.getPlotItem()
         mp.setLabel("bottom", "curve radius R [m]")
@@ -648,7 +670,10 @@ class StudyTab(QWidget):
 
     def _draw_lines(self) -> None:
         """The quantity chosen (``QUANTITIES``) per coupling case against the swept input, its
-        limits dashed and labelled on the left, and where each is crossed."""
+        limits dashed and labelled on the left, and where each is crossed. The items are made
+        once (``_line_items``, ``_limit_item``, ``_crossing_items``) and given new data here, as
+        the speed diagrams do: a redraw then costs the new points, not new items; those not
+        needed are hidden."""
         r = self.result
         assert r is not None  # a study is shown
         a = r.study.axes[0]
@@ -656,58 +681,82 @@ class StudyTab(QWidget):
         name = self.quantity.currentData()
         _short, title, left, limits = QUANTITIES[name]
         lp = self.line_plot.getPlotItem()
-        lp.clear()
-        self.legend.clear()
-        lp.setTitle(title, size="9pt")
-        lp.setLabel("left", left)
         unit = a.unit if a.unit not in ("", "-") else ""
-        lp.setLabel("bottom", f"{key_text(a.key)}" + (f" [{unit}]" if unit else ""))
+        self._line_text("title", title)
+        self._line_text("left", left)
+        self._line_text("bottom", f"{key_text(a.key)}" + (f" [{unit}]" if unit else ""))
         values = [getattr(c, name) for c in r.cases]
         finite = [y[np.isfinite(y)] for y in values]
         top = max([0.0] + [float(f.max()) for f in finite if f.size])
         low = min([0.0] + [float(f.min()) for f in finite if f.size])
-        for c, y in zip(r.cases, values, strict=True):
-            colour, style = curve_style(c.number)
-            lp.plot(*drawn_points(x, y), pen=pg.mkPen(colour, width=2, style=style), name=f"({c.number}) {c.label}",
-                    connect="finite", symbol="o" if x.size <= 60 else None, symbolSize=4, symbolPen=colour,
-                    symbolBrush=colour)
+        curves, rings = self._line_items(r.cases)
+        symbol = "o" if x.size <= 60 else None
+        new_symbol = bool(curves) and curves[0].opts["symbol"] != symbol  # a study of more (or fewer) points
+        resample = new_symbol
+        for c, y, curve, ring in zip(r.cases, values, curves, rings, strict=True):
+            curve.setData(*drawn_points(x, y))
+            if new_symbol:
+                curve.setSymbol(symbol)
+            if not curve.isVisible():  # hidden by a click on its legend entry: shown again by a redraw
+                curve.setVisible(True)
+                resample = True
             if name in TWIST_QUANTITIES:
                 assert c.n_not_admissible_twist is not None  # a study with the twisted track (y above)
                 bad = (c.n_not_admissible_twist > 0) & np.isfinite(y)
             else:
                 bad = ~c.all_admissible & np.isfinite(y)
             if np.any(bad):
-                lp.plot(x[bad], y[bad], pen=None, symbol="o", symbolSize=9, symbolBrush=None,
-                        symbolPen=pg.mkPen(colour, width=1.5))
-        for limit_name, attr, decimals, limit_unit in limits:
-            colour = LIMIT_COLOURS[limit_name]
+                ring.setData(x[bad], y[bad])
+                ring.setVisible(True)
+            else:
+                _hide(ring)
+        if resample:  # the legend's samples draw the curves' symbol and visibility too
+            for sample, _label in self.legend.items:
+                sample.update()
+        names = [n for n, *_ in limits]
+        for limit_name, (line, text) in self._limit_items.items():
+            if limit_name not in names:
+                _hide(line)
+                _hide(text)
+        for j, (limit_name, attr, decimals, limit_unit) in enumerate(limits):
+            line, text = self._limit_item(limit_name)
             lv = getattr(r, attr)
             if lv is None or not np.any(np.isfinite(lv)):  # the twisted track is off
+                _hide(line)
+                _hide(text)
                 continue
-            lp.plot(*drawn_points(x, lv), pen=pg.mkPen(colour, width=1.5, style=Qt.PenStyle.DashLine))
+            # one above the other in the order of ``limits``, each label above its own line
+            line.setZValue(_LIMIT_Z + 2 * j)
+            text.setZValue(_LIMIT_Z + 2 * j + 1)
+            line.setData(*drawn_points(x, lv))
+            line.setVisible(True)
             lo_text, hi_text = f"{float(np.min(lv)):.{decimals}f}", f"{float(np.max(lv)):.{decimals}f}"
             value_text = lo_text if lo_text == hi_text else f"{lo_text} \u2026 {hi_text}"  # follows the input
-            text = pg.TextItem(f"{limit_name} {value_text}{limit_unit}", color=colour, anchor=(0, 1))
+            text.setText(f"{limit_name} {value_text}{limit_unit}")
             text.setPos(float(np.min(x)), float(lv[0]))
-            lp.addItem(text)
+            text.setVisible(True)
             top = max(top, float(np.max(lv)))
         raw_span = float(np.ptp(x))
         span = raw_span or 1.0
         below_line: dict[str, int] = {}  # labels already under each limit line
-        for cr in r.crossings:
-            if cr.limit_name not in {n for n, *_ in limits}:
-                continue
+        shown = [cr for cr in r.crossings if cr.limit_name in names]
+        for cr, (marker, t) in zip(shown, self._crossing_items(len(shown)), strict=False):
             colour, _ = curve_style(cr.number)
-            lp.plot([cr.value], [cr.limit], pen=None, symbol="x", symbolSize=14, symbolPen=pg.mkPen("k", width=2.5))
+            marker.setData([cr.value], [cr.limit])
+            marker.setVisible(True)
             right = (cr.value - float(np.min(x))) > 0.5 * span  # the label runs towards the middle
             # under the limit line (its name is above it, on the left), one row per crossing, on a
             # white ground: "(4) exceeds 0.8 above R = 313 m" (the whole text is listed below the plot)
             row = below_line.get(cr.limit_name, 0)
             below_line[cr.limit_name] = row + 1
-            t = pg.TextItem(f"({cr.number}) {cr.phrase}", color=colour,
-                            anchor=(1.0 if right else 0.0, -0.15 - 1.1 * row), fill=pg.mkBrush(255, 255, 255, 210))
+            t.setColor(colour)
+            t.setText(f"({cr.number}) {cr.phrase}")
+            t.setAnchor((1.0 if right else 0.0, -0.15 - 1.1 * row))
             t.setPos(cr.value, cr.limit)
-            lp.addItem(t)
+            t.setVisible(True)
+        for marker, t in self._crossings[len(shown):]:  # the spare ones of a study with more crossings
+            _hide(marker)
+            _hide(t)
         x0 = float(np.min(x))
         if raw_span > 0:
             lp.setXRange(x0, float(np.max(x)), padding=0.02)
@@ -718,6 +767,80 @@ class StudyTab(QWidget):
         height = (top - low) or 1.0
         # head room above the highest line for the legend (one row per case)
         lp.setYRange(low, top + height * (0.08 + 0.055 * len(r.cases)) + 0.02 * height, padding=0)
+
+    def _line_text(self, where: str, text: str) -> None:
+        """The line plot's title ("title") or an axis label: set only when it changes (a new
+        label lays the plot out again)."""
+        if self._line_texts.get(where) == text:
+            return
+        self._line_texts[where] = text
+        lp = self.line_plot.getPlotItem()
+        if where == "title":
+            lp.setTitle(text, size="9pt")
+        else:
+            lp.setLabel(where, text)
+
+    def _line_items(self, cases) -> tuple[list[pg.PlotDataItem], list[pg.PlotDataItem]]:
+        """The curve of every coupling case (in the legend) and its rings around the points that
+        are not assessable: made anew when the coupling cases' numbers change; the legend made
+        anew when its texts change (a case renamed)."""
+        lp = self.line_plot.getPlotItem()
+        numbers = tuple(c.number for c in cases)
+        if numbers != self._line_numbers:
+            for item in self._curves + self._rings:
+                lp.removeItem(item)  # and its legend entry
+            self._curves, self._rings = [], []
+            for k, n in enumerate(numbers):
+                colour, style = curve_style(n)
+                curve = pg.PlotDataItem(pen=pg.mkPen(colour, width=2, style=style), connect="finite", symbol=None,
+                                        symbolSize=4, symbolPen=colour, symbolBrush=colour)
+                ring = pg.PlotDataItem(pen=None, symbol="o", symbolSize=9, symbolBrush=None,
+                                       symbolPen=pg.mkPen(colour, width=1.5))
+                # each case's rings above its own curve and below the next case's curve
+                curve.setZValue(2 * k)
+                ring.setZValue(2 * k + 1)
+                ring.setVisible(False)
+                lp.addItem(curve)  # no name yet: the legend is filled below
+                lp.addItem(ring)
+                self._curves.append(curve)
+                self._rings.append(ring)
+            self._line_numbers = numbers
+            self._legend_texts = None
+        texts = [f"({c.number}) {c.label}" for c in cases]
+        if texts != self._legend_texts:
+            self.legend.clear()
+            for curve, text in zip(self._curves, texts, strict=True):
+                curve.opts["name"] = text  # the curve's name is its legend entry (PlotDataItem.name)
+                self.legend.addItem(curve, text)
+            self._legend_texts = texts
+        return self._curves, self._rings
+
+    def _limit_item(self, limit_name: str) -> tuple[pg.PlotDataItem, pg.TextItem]:
+        """The dashed line of limit ``limit_name`` and its label, made when first drawn."""
+        if limit_name not in self._limit_items:
+            colour = LIMIT_COLOURS[limit_name]
+            line = pg.PlotDataItem(pen=pg.mkPen(colour, width=1.5, style=Qt.PenStyle.DashLine))
+            text = pg.TextItem("", color=colour, anchor=(0, 1))
+            lp = self.line_plot.getPlotItem()
+            lp.addItem(line)
+            lp.addItem(text)
+            self._limit_items[limit_name] = (line, text)
+        return self._limit_items[limit_name]
+
+    def _crossing_items(self, count: int) -> list[tuple[pg.PlotDataItem, pg.TextItem]]:
+        """At least ``count`` crossings' cross and label (a pool that grows as a study needs)."""
+        lp = self.line_plot.getPlotItem()
+        while len(self._crossings) < count:
+            i = len(self._crossings)
+            marker = pg.PlotDataItem(pen=None, symbol="x", symbolSize=14, symbolPen=pg.mkPen("k", width=2.5))
+            t = pg.TextItem("", fill=pg.mkBrush(255, 255, 255, 210))
+            # above the limit lines, each label above its own cross and below the next cross
+            marker.setZValue(_CROSSING_Z + 2 * i)
+            t.setZValue(_CROSSING_Z + 2 * i + 1)
+            lp.addItem(marker)
+            lp.addItem(t)
+            self._crossings.append((marker, t))
+        return self._crossings
 
     def _draw_map(self, *_) -> None:
         mp = self.map_plot.getPlotItem()
