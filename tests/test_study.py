@@ -226,7 +226,7 @@ def test_large_radius_studies_run_in_chunks_with_the_same_numbers():
 
 
 def test_a_point_gives_the_same_numbers_in_any_batch():
-    """Each bisection stops on its own bracket (equilibrium._bisect), so a (case, radius, speed)
+    """Each bisection stops on its own bracket (bisection.bisect), so a (case, radius, speed)
     point gives bit-identical numbers whichever other points are solved with it. With a = 6 m,
     a cant deficiency of 130 mm, the consistent variant and the worst wind there are free
     positions below V_max, and their brackets [p_c, p_s] take 32 halvings to 1e-10 m at

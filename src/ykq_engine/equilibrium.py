@@ -30,16 +30,17 @@ positions are the three with axle 1 on the exterior rail; ``solve`` searches all
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, fields, replace
 from typing import Any, TypeAlias, overload
 
 import numpy as np
-import numpy.typing as npt
 
 from . import curving_geometry
 from .arrays import BoolArray, FloatArray, FloatLike, IntArray
 from .axle import AXLE_FIELDS, AxleState, LoadTerms, Model, axle_state, wheel_load_terms
+from .axle_views import SelectedAxle, first_node, scatter, select
+from .bisection import bisect
 from .units import m_to_mm, mm_to_m
 
 #: position codes. FREE, SECANT, ROPE: the paper's positions (axle 1 on the exterior rail; axle 2
@@ -265,37 +266,6 @@ class _Evaluator:
         return p1 if y2_mm is not None else p2
 
 
-def _halvings(width: FloatArray, tol: float) -> npt.NDArray[np.integer[Any]]:
-    """Per element, the number of halvings that bring a bracket of ``width`` to ``tol`` or less:
-    ceil(log2(width / tol)), at least 1 (also for a non-finite width). Exact: from np.frexp
-    (x = m 2^e, 0.5 <= m < 1), not from a rounded log2."""
-    m, e = np.frexp(np.maximum(width, tol) / tol)
-    n = np.maximum(1, e - (m == 0.5))
-    return np.where(np.isfinite(width), n, 1)
-
-
-def _bisect(fn: Callable[[FloatArray], FloatArray], lo: FloatLike, hi: FloatLike, tol: float) -> FloatArray:
-    """x in [lo, hi] (arrays) where fn changes sign from > 0 (at lo) to <= 0 (at hi), to tol.
-    Each element halves its own bracket ``_halvings(hi - lo, tol)`` times and is then frozen
-    while the wider brackets go on, so its result depends on its own bracket only, never on the
-    other points solved with it (a chunk, a grid, a one-point study)."""
-    lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
-    n = _halvings(hi - lo, tol)
-    n_min, n_max = (int(np.min(n)), int(np.max(n))) if n.size else (0, 0)
-    for k in range(n_max):
-        mid = 0.5 * (lo + hi)
-        right = fn(mid) > 0.0  # root beyond mid
-        if k < n_min:  # every element has halvings left
-            lo = np.where(right, mid, lo)
-            hi = np.where(right, hi, mid)
-        else:  # the elements done keep their bracket
-            going = k < n
-            lo = np.where(going & right, mid, lo)
-            hi = np.where(going & ~right, mid, hi)
-    root: FloatArray = 0.5 * (lo + hi)
-    return root
-
-
 @dataclass
 class _Solved:
     """One configuration solved at the points ``where`` (full-shape mask): the values are either
@@ -354,7 +324,7 @@ def _edge(ev: _Evaluator, shape: tuple[int, ...], sel: BoolArray, lo: FloatArray
     lo, hi = np.broadcast_to(lo, shape)[sel], np.broadcast_to(hi, shape)[sel]
     y_fixed = np.broadcast_to(y_fixed_mm, shape)[sel]
     kw = "y1_mm" if fixed_axle == 1 else "y2_mm"
-    p = _bisect(lambda x: sign * sub.held_force(x, **{kw: y_fixed}), lo, hi, BISECTION_TOL_M)
+    p = bisect(lambda x: sign * sub.held_force(x, **{kw: y_fixed}), lo, hi, BISECTION_TOL_M)
     st = sub.states(p, **{kw: y_fixed})
     big_a, _ = sub.linear_terms(p, *st)
     f1, f2 = sub.flange_forces(p, st)
@@ -488,7 +458,7 @@ def _extra_roots(ev: _Evaluator, shape: tuple[int, ...], finite: BoolArray, scan
                                y_fix: FloatArray = y_fix) -> FloatArray:
                 return sign * sub.held_force(x, **{kw: y_fix})
 
-            p_root = _bisect(oriented_force, a[cross], b[cross], BISECTION_TOL_M)
+            p_root = bisect(oriented_force, a[cross], b[cross], BISECTION_TOL_M)
             st = sub.states(p_root, **{kw: y_fix})
             f1, f2 = sub.flange_forces(p_root, st)
             big_a, _ = sub.linear_terms(p_root, *st)
@@ -522,15 +492,15 @@ def _axle1_held(ev: _Evaluator, y1_mm: FloatArray
     g_ext, g_int = ev.free_residual(p_ext, st_ext), ev.free_residual(p_int, st_int)
     c2 = np.where(g_int > 0.0, INTERIOR, np.where(g_ext < 0.0, EXTERIOR, NO_CONTACT))
     p = np.where(c2 == INTERIOR, p_int, p_ext)
-    ax1, ax2 = (_select(c2 == INTERIOR, i_, e_, p.shape) for i_, e_ in zip(st_int, st_ext, strict=True))
+    ax1, ax2 = (select(c2 == INTERIOR, i_, e_, p.shape) for i_, e_ in zip(st_int, st_ext, strict=True))
     free = c2 == NO_CONTACT
     if np.any(free):
         sub = ev.subset(p.shape, free)
         y_sub = np.broadcast_to(y1_mm, p.shape)[free]
-        p[free] = _bisect(lambda x: sub.free_residual(x, sub.states(x, y_sub)), p_ext[free], p_int[free],
+        p[free] = bisect(lambda x: sub.free_residual(x, sub.states(x, y_sub)), p_ext[free], p_int[free],
                           BISECTION_TOL_M)
         f1, f2 = sub.states(p[free], y_sub)
-        ax1, ax2 = _scatter(ax1, free, f1), _scatter(ax2, free, f2)
+        ax1, ax2 = scatter(ax1, free, f1), scatter(ax2, free, f2)
     p1, p2 = ev.flange_forces(p, (ax1, ax2))
     p2 = np.where(free, 0.0, p2)
     big_a, _ = ev.linear_terms(p, ax1, ax2)
@@ -547,7 +517,7 @@ def _no_flange_on_axle1(ev: _Evaluator, shape: tuple[int, ...], sel: BoolArray, 
     sub = ev.subset(shape, sel)
     hi = np.full(int(np.count_nonzero(sel)), sub.m.flange_contact_mm) if hi_mm is None else hi_mm[sel]
     lo = np.broadcast_to(sub.interior_contact_mm, hi.shape).astype(float) if lo_mm is None else lo_mm[sel]
-    y1 = _bisect(lambda y: -_axle1_held(sub, y)[2], lo, hi, BISECTION_TOL_Y_MM)
+    y1 = bisect(lambda y: -_axle1_held(sub, y)[2], lo, hi, BISECTION_TOL_Y_MM)
     p, c2, p1, p2, ax1, ax2 = _axle1_held(sub, y1)
     # a root, not a jump of P1(y_c1) (where axle 2's equilibrium jumps between two branches)
     f1, f2 = sub.flange_forces(p, (ax1, ax2))
@@ -605,7 +575,7 @@ def solve(m: Model, f_kN: float | FloatArray, m_tlc_kNm: float | FloatArray, n_e
     corner_states: list[tuple[AxleState, AxleState] | None] = [None] * 4
     scan_states = None
     if nodes is not None:
-        corner_states = [(_first_node(ax1_), _first_node(ax2_)) for ax1_, ax2_ in nodes[:4]]
+        corner_states = [(first_node(ax1_), first_node(ax2_)) for ax1_, ax2_ in nodes[:4]]
         scan_states = nodes[4:]
     # --- the paper's positions (axle 1 on the exterior rail), as before -------------------
     # the axle states at p_c and p_s keep the (small) shape of the geometry where they can
@@ -621,14 +591,14 @@ def solve(m: Model, f_kN: float | FloatArray, m_tlc_kNm: float | FloatArray, n_e
     secant = position == SECANT
     p = np.where(secant, np.broadcast_to(m.p_secant_m, shape), np.broadcast_to(m.p_rope_m, shape))
     # at secant / rope (and NONE: rope) points the numbers are the corner's (eqs. 20-22)
-    ax1, ax2 = (_SelectedAxle(secant, s_, c_) for s_, c_ in zip(at_s, at_c, strict=True))
+    ax1, ax2 = (SelectedAxle(secant, s_, c_) for s_, c_ in zip(at_s, at_c, strict=True))
     p1, p2 = np.where(secant, sec.p1, rope.p1), np.where(secant, sec.p2, rope.p2)
     y_c1, y_c2 = np.full(shape, m.flange_contact_mm), np.where(secant, sec.y2, rope.y2)
     free = position == FREE
     if np.any(free):
         sub = ev.subset(shape, free)
         lo, hi = p[free], np.broadcast_to(m.p_secant_m, shape)[free]
-        p_free = _bisect(sub.free_residual, lo, hi, BISECTION_TOL_M)  # root of g (eqs. 20-22)
+        p_free = bisect(sub.free_residual, lo, hi, BISECTION_TOL_M)  # root of g (eqs. 20-22)
         p[free] = p_free
         f1, f2 = sub.states(p_free)
         ax1.patch(free, f1)
@@ -756,54 +726,7 @@ def solve(m: Model, f_kN: float | FloatArray, m_tlc_kNm: float | FloatArray, n_e
                        y_c1, y_c2, n_ok >= 1, mask, tuple(alternatives))
 
 
-def _first_node(ax: AxleState) -> AxleState:
-    """The axle state of the first node of ``ax`` (a leading axis of nodes)."""
-    return AxleState(*(getattr(ax, name)[0] for name in AXLE_FIELDS))
-
-
 def _leading(x: FloatLike, shape: tuple[int, ...]) -> FloatArray:
     """``x`` (broadcastable to ``shape``) on a leading axis of one node."""
     x = np.asarray(x, dtype=float)
     return x.reshape((1,) * (len(shape) + 1 - x.ndim) + x.shape)
-
-
-def _select(mask: BoolArray, a: AxleState, b: AxleState, shape: tuple[int, ...]) -> AxleState:
-    """Field by field: ``a`` where mask, else ``b`` (new arrays of the full shape: ``mask`` has
-    it, np.where broadcasts the fields to it)."""
-    return AxleState(*(np.where(mask, getattr(a, name), getattr(b, name)) for name in AXLE_FIELDS))
-
-
-class _SelectedAxle(AxleState):
-    """The AxleState ``np.where(mask, a, b)`` field by field (full shape: ``mask``'s), with the
-    points of later ``patch`` calls replaced; each field is built when first read (a study reads
-    only the lateral creep forces). Not for ``dataclasses.replace``."""
-
-    def __init__(self, mask: BoolArray, a: AxleState, b: AxleState) -> None:  # noqa: D107 - no dataclass __init__
-        object.__setattr__(self, "_source", (mask, a, b))
-        object.__setattr__(self, "_patches", [])
-
-    def __getattr__(self, name: str) -> FloatArray:  # a field not built yet
-        if name not in AXLE_FIELDS:
-            raise AttributeError(name)
-        mask, a, b = self.__dict__["_source"]
-        x: FloatArray = np.where(mask, getattr(a, name), getattr(b, name))
-        for sel, values in self.__dict__["_patches"]:
-            x[sel] = values[name]
-        object.__setattr__(self, name, x)
-        return x
-
-    def patch(self, mask: BoolArray, part: AxleState | dict[str, FloatArray]) -> None:
-        """The points of ``mask`` take the values of ``part`` (an AxleState or a dict of fields)."""
-        values = {n: (part[n] if isinstance(part, dict) else getattr(part, n)) for n in AXLE_FIELDS}
-        built = self.__dict__
-        for name in AXLE_FIELDS:
-            if name in built:
-                built[name][mask] = values[name]
-        self.__dict__["_patches"].append((mask, {n: v for n, v in values.items() if n not in built}))
-
-
-def _scatter(full: AxleState, mask: BoolArray, part: AxleState) -> AxleState:
-    """``full`` with the points of ``mask`` replaced by ``part`` (in place on full's arrays)."""
-    for name in AXLE_FIELDS:
-        getattr(full, name)[mask] = getattr(part, name)
-    return full

@@ -9,14 +9,14 @@ assessment quantities (docs/method.md: "Contact states", "Wheel forces", "Wind d
 from __future__ import annotations
 
 import functools
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from . import axle, creep, equilibrium, forces, track, twist, wheel_forces, wind
+from . import axle, creep, equilibrium, forces, layouts, track, twist, wheel_forces, wind
 from .arrays import BoolArray, FloatArray, FloatLike, IntArray, StrArray
 from .case import Case, CaseError, CouplingCase
 from .coupling import loads as coupling
@@ -422,7 +422,7 @@ def _solve_grid_twists(case: Case, d: Derived, couplings: Sequence[CouplingCase]
     axis = -eq.P1_kN.ndim + (2 if n_dir > 1 else 1)  # the unloadings' axis, after the coupling axis
     out = []
     for j in range(dq.shape[1]):
-        take = _Taken(axis, j)
+        take = layouts.Taken(axis, j)
         assert q_axle2 is not None
         out.append(_Solution(f_cn, take(f_v_shown), take(f_v_eq), take(q_e), take(q_i), take.equilibrium(eq), n_dir,
                              ends, q_axle2=(take(q_axle2[0]), take(q_axle2[1]))))
@@ -456,7 +456,7 @@ def _solved(case: Case, d: Derived, couplings: Sequence[CouplingCase], speed_kmh
     ends = tuple(e for e, _, _ in end_loads)
     # the ends stacked on the coupling axis (end-major); with an unloading per coupling case on
     # an axis of their own, (n_ends, n_couplings, ...), so that the creep forces (which do not
-    # depend on the end) are computed once for all ends (``_EndMajor`` stacks them after)
+    # depend on the end) are computed once for all ends (``layouts.EndMajor`` stacks them after)
     join = np.stack if per_case else np.concatenate
     m_tlc = join([np.broadcast_to(m, couplings_at.moment_one_end_kNm.shape).reshape(shape) for _, m, _ in end_loads])
     f_c = None
@@ -475,101 +475,12 @@ def _solved(case: Case, d: Derived, couplings: Sequence[CouplingCase], speed_kmh
         eq = equilibrium.solve(model(case, d, at), f_cn_d + f_v_eq, m_tlc, ax1[0], ax1[1], ax1[2], f_c, axle2=ax2)
         q: list[FloatArray] = [f_v_shown, f_v_eq, ax1[0], ax1[1], ax2[0], ax2[1]]
         if per_case:
-            stack = _EndMajor(len(shape) - 1, len(ends))
+            stack = layouts.EndMajor(len(shape) - 1, len(ends))
             eq, q = stack.equilibrium(eq), [stack(x) for x in q]
         return f_cn, q[0], q[1], q[2], q[3], eq, n_dir, ends, (q[4], q[5])
     eta = creep.load_offset_m(dq, d.wheel_load_kN, t.half_gauge_m)  # eq. (7)
     eq = equilibrium.solve(model(case, d, at), f_cn_d + f_v_eq, m_tlc, q_e, q_i, eta, f_c)
     return f_cn, f_v_shown, f_v_eq, q_e, q_i, eq, n_dir, ends, None
-
-
-class _EndMajor:
-    """Arrays of the layout ([n_dir,] n_ends, n_couplings, *rest) as the end-major one
-    ([n_dir,] n_ends * n_couplings, *rest) the solution reads (the ends stacked on the coupling
-    axis); ``rest_ndim``: the number of the axes ``rest``. An array that does not reach the
-    coupling axis stays as it is; one without the ends' axis gets it (the same for every end)."""
-
-    def __init__(self, rest_ndim: int, n_ends: int) -> None:
-        self.rest_ndim, self.n_ends = rest_ndim, n_ends
-
-    def __call__(self, x: npt.ArrayLike) -> npt.NDArray[Any]:
-        x = np.asarray(x)
-        if x.ndim <= self.rest_ndim:  # no coupling axis
-            return x
-        if x.ndim == self.rest_ndim + 1:  # the coupling axis without the ends'
-            x = x[None]
-        k = x.ndim - self.rest_ndim - 2  # the ends' axis
-        if x.shape[k] == 1 and x.shape[k + 1] == 1:
-            return x.reshape(x.shape[:k] + (1,) + x.shape[k + 2:])
-        if x.shape[k] != self.n_ends:
-            x = np.broadcast_to(x, x.shape[:k] + (self.n_ends,) + x.shape[k + 1:])
-        return x.reshape(x.shape[:k] + (-1,) + x.shape[k + 2:])
-
-    def equilibrium(self, eq: equilibrium.Equilibrium) -> equilibrium.Equilibrium:
-        """``eq`` with every array end-major (the axle states' fields when first read)."""
-        values: dict[str, Any] = {}
-        for f in fields(equilibrium.Equilibrium):
-            v = getattr(eq, f.name)
-            if isinstance(v, axle.AxleState):
-                values[f.name] = _MappedAxle(v, self)
-            elif f.name == "alternatives":  # compact arrays over ``where`` in C order: unchanged
-                values[f.name] = tuple(replace(a, where=self(a.where)) for a in v)
-            else:
-                values[f.name] = self(v)
-        return equilibrium.Equilibrium(**values)
-
-
-class _MappedAxle(axle.AxleState):
-    """The AxleState whose fields are ``fn`` of another one's, each built when first read. Not
-    for ``dataclasses.replace``."""
-
-    def __init__(self, source: axle.AxleState, fn: Callable[[npt.ArrayLike], FloatArray]) -> None:  # noqa: D107
-        object.__setattr__(self, "_mapped", (source, fn))
-
-    def __getattr__(self, name: str) -> FloatArray:  # a field not built yet
-        if name not in axle.AXLE_FIELDS:
-            raise AttributeError(name)
-        source, fn = self.__dict__["_mapped"]
-        x: FloatArray = fn(getattr(source, name))
-        object.__setattr__(self, name, x)
-        return x
-
-
-class _Taken:
-    """Arrays at index ``index`` of the axis ``axis`` (negative: from the last), the axis
-    dropped; an array that does not reach it stays as it is, one of length 1 there gives its
-    only entry."""
-
-    def __init__(self, axis: int, index: int) -> None:
-        self.axis, self.index = axis, index
-
-    def __call__(self, x: npt.ArrayLike) -> npt.NDArray[Any]:
-        x = np.asarray(x)
-        if x.ndim < -self.axis:
-            return x
-        out: npt.NDArray[Any] = x.take(self.index if x.shape[self.axis] > 1 else 0, axis=self.axis)
-        return out
-
-    def equilibrium(self, eq: equilibrium.Equilibrium) -> equilibrium.Equilibrium:
-        """``eq`` at the index (the axle states' fields when first read; an alternative state's
-        numbers, compact over its points in C order, those of the points at the index)."""
-        values: dict[str, Any] = {}
-        for f in fields(equilibrium.Equilibrium):
-            v = getattr(eq, f.name)
-            if isinstance(v, axle.AxleState):
-                values[f.name] = _MappedAxle(v, self)
-            elif f.name == "alternatives":
-                alternatives = []
-                for a in v:
-                    at = np.nonzero(a.where)[a.where.ndim + self.axis] == self.index
-                    if np.any(at):
-                        alternatives.append(replace(a, where=self(a.where), **{
-                            g.name: getattr(a, g.name)[at] for g in fields(a)
-                            if g.name not in ("configuration", "where")}))
-                values[f.name] = tuple(alternatives)
-            else:
-                values[f.name] = self(v)
-        return equilibrium.Equilibrium(**values)
 
 
 def twisted_flange_yq(r: SweepResult, dq_t_kN: FloatLike, speed_index: npt.ArrayLike | None = None
