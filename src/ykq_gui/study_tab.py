@@ -7,10 +7,10 @@ edited through the document like every input: undoable, saved with the file.
 
 How it stays out of the way of editing: the engine gives the study as steps
 (``ykq_engine.studies.run.study_steps``, then ``radius_speed_map_steps`` for the heat map), and
-``StepRunner`` runs them on the GUI thread, as many as fit in ``SLICE_S`` per turn of the event
-loop (one step is one chunk of ``GUI_CHUNK_POINTS`` points or one value of a looped input:
-some 5-50 ms). Every event (typing, the other tab's sweep, Cancel) is handled between two
-turns; no thread shares the interpreter with the window. Cancel closes the generator: nothing
+``steps.StepRunner`` runs them on the GUI thread, as many as fit in its ``SLICE_S`` per turn of
+the event loop (one step is one chunk of ``GUI_CHUNK_POINTS`` points or one value of a looped
+input: some 5-50 ms). Every event (typing, the other tab's sweep, Cancel) is handled between
+two turns; no thread shares the interpreter with the window. Cancel closes the generator: nothing
 is left running and the previous result stays as it was. A progress bar with Cancel shows for
 a study still running after ``PROGRESS_DELAY_MS``.
 
@@ -20,13 +20,11 @@ running one is dropped) while the tab is shown; a hidden tab runs when it is sho
 
 from __future__ import annotations
 
-import logging
-import time
 from typing import TypeVar
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QObject, QRectF, Qt, QTimer, Signal
+from PySide6.QtCore import QRectF, Qt, QTimer, Signal
 from PySide6.QtGui import QBrush, QColor, QStandardItemModel
 from PySide6.QtWidgets import (
     QCheckBox,
@@ -62,16 +60,13 @@ from ykq_engine.studies.study import (
 from .fields import FieldSpin
 from .labels import label
 from .plot_parts import curve_style
-
-_log = logging.getLogger(__name__)
+from .steps import StepRunner
 
 PROGRESS_DELAY_MS = 500
 #: the engine's chunk for the GUI: about 40 ms a step (docs/study.md, "Speed")
 GUI_CHUNK_POINTS = 25_000
 #: the swept-input list's role holding why an input has no effect on the case (None: it has)
 INERT_ROLE = Qt.ItemDataRole.UserRole + 1
-#: steps run per turn of the event loop until this much time has passed
-SLICE_S = 0.03
 #: what the line plot can show: (StudyCase attribute, the title, the left axis, the limits drawn as
 #: (name as in Crossing.limit_name, StudyResult attribute, decimals of its label, unit))
 QUANTITIES = {
@@ -206,68 +201,6 @@ def _hide(item) -> None:
         item.setVisible(False)
         if isinstance(item, pg.TextItem):
             item.setText("")
-
-
-class StepRunner(QObject):
-    """Runs a step generator on the GUI thread, ``SLICE_S`` of steps per turn of the event loop.
-    ``finished(value, error)``: value the generator's result (None unless it ended); error None,
-    a list of problems (a CaseError), "cancelled" or a message."""
-
-    progress = Signal(int, int)
-    finished = Signal(object, object)
-
-    def __init__(self, parent=None):
-        super().__init__(parent)
-        self._steps = None
-        self._timer = QTimer(self)
-        self._timer.setInterval(0)
-        self._timer.timeout.connect(self._tick)
-
-    @property
-    def busy(self) -> bool:
-        return self._steps is not None
-
-    def start(self, steps) -> None:
-        """Run ``steps``; one still running is dropped without a ``finished``."""
-        self.stop()
-        self._steps = steps
-        self._timer.start()
-
-    def cancel(self) -> None:
-        if self.busy:
-            self.stop()
-            self.finished.emit(None, "cancelled")
-
-    def stop(self) -> None:
-        """Drop the running generator without a ``finished``."""
-        self._timer.stop()
-        if self._steps is not None:
-            self._steps.close()
-        self._steps = None
-
-    def _tick(self) -> None:
-        t0 = time.perf_counter()
-        step = None
-        try:
-            while time.perf_counter() - t0 < SLICE_S:
-                step = next(self._steps)
-        except StopIteration as stop:
-            self._end(stop.value, None)
-            return
-        except CaseError as exc:
-            self._end(None, list(exc.problems))
-            return
-        except Exception as exc:  # an engine failure must not take the window down
-            _log.exception("the engine failed on a study")
-            self._end(None, f"the engine failed on this study: {type(exc).__name__}: {exc}")
-            return
-        if step is not None:
-            self.progress.emit(*step)
-
-    def _end(self, value, error) -> None:
-        self._timer.stop()
-        self._steps = None
-        self.finished.emit(value, error)
 
 
 class CountSpin(QSpinBox):
