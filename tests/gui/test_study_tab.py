@@ -14,7 +14,7 @@ import ykq_engine
 from ykq_engine.studies.maps import MAP_RADII, MAP_SPEEDS, case_admissible
 from ykq_engine.studies.run import run_study
 from ykq_engine.studies.study import numeric_keys, settings_study
-from ykq_gui import study_tab
+from ykq_gui import study_plots, study_tab
 
 from .helpers import widget
 
@@ -89,9 +89,9 @@ def test_a_radius_study_shows_the_engine_numbers_the_crossings_and_the_heat_map(
     vb = tab.map_plot.getPlotItem().vb
     i, j = 80, 20
     r, v = tab.map.radius_m[i], tab.map.speed_kmh[j]
-    tab._hover(vb.mapViewToScene(QPointF(r, v)))
+    tab.heat_map._hover(vb.mapViewToScene(QPointF(r, v)))
     assert tab.readout.text() == f"R = {r:.1f} m, V = {v:.1f} km/h: Y/Q flange {grid.YQ_flange[3, i, j]:.3f}"
-    tab._hover(vb.mapViewToScene(QPointF(120.0, tab.map.speed_kmh[-5])))
+    tab.heat_map._hover(vb.mapViewToScene(QPointF(120.0, tab.map.speed_kmh[-5])))
     assert "beyond V_max = " in tab.readout.text()
     window.grab().save(str(tmp_path / "study.png"))
 
@@ -250,15 +250,15 @@ def test_the_limit_contour_follows_the_level_and_leaves_blanks_alone():
     radii, speeds = np.linspace(100.0, 190.0, 10), np.linspace(0.0, 9.0, 10)
     data = np.add.outer(np.arange(10.0), np.arange(10.0))  # i + j: the level 7.5 is a straight line
     data[0:3, 4:7] = np.nan  # a blank on the line
-    x, y = study_tab.limit_contour(data, 7.5, radii, speeds)
+    x, y = study_plots.limit_contour(data, 7.5, radii, speeds)
     i, j = (x - 100.0) / 10.0, y  # back to grid indices
     np.testing.assert_allclose(i + j, 7.5, atol=1e-12)
     # no segment in a cell with a blank corner: none with i < 3 and 3 < j < 7
     assert x.size > 0 and not np.any((i < 3.0) & (j > 3.0) & (j < 7.0))
-    full_x, _ = study_tab.limit_contour(np.add.outer(np.arange(10.0), np.arange(10.0)), 7.5, radii, speeds)
+    full_x, _ = study_plots.limit_contour(np.add.outer(np.arange(10.0), np.arange(10.0)), 7.5, radii, speeds)
     assert full_x.size > x.size
     # nothing at all: no line
-    assert study_tab.limit_contour(np.full((4, 4), np.nan), 0.8, radii[:4], speeds[:4])[0].size == 0
+    assert study_plots.limit_contour(np.full((4, 4), np.nan), 0.8, radii[:4], speeds[:4])[0].size == 0
 
 
 def test_a_range_above_the_limit_everywhere_says_so(window, qtbot):
@@ -395,7 +395,7 @@ def test_drawn_points_keep_peaks_ends_and_gaps():
     y = np.sin(x / 700.0)
     y[5003] = 7.0  # a spike inside a run
     y[8000:8010] = np.nan  # a gap
-    dx, dy = study_tab.drawn_points(x, y, bins=100)  # runs of 100 points
+    dx, dy = study_plots.drawn_points(x, y, bins=100)  # runs of 100 points
     assert dx.size <= 2 * 100 + 6
     assert (dx[0], dx[-1]) == (0.0, 9999.0)
     assert np.nanmax(dy) == 7.0 and dx[np.nanargmax(dy)] == 5003.0
@@ -405,7 +405,7 @@ def test_drawn_points_keep_peaks_ends_and_gaps():
     assert np.isnan(dy[dx == 8000.0]).all() and np.isfinite(dy[dx == 8010.0]).all()
     assert np.all(np.diff(dx) > 0)  # in order
     short = np.arange(50.0)
-    assert study_tab.drawn_points(short, short, bins=100)[0] is short  # short lines as they are
+    assert study_plots.drawn_points(short, short, bins=100)[0] is short  # short lines as they are
 
 
 def test_the_heat_map_title_says_when_the_limit_is_not_reached(window, qtbot):
@@ -427,6 +427,6 @@ def test_the_heat_map_title_says_when_the_limit_is_not_reached(window, qtbot):
 
 def test_map_title_for_a_map_above_the_limit_everywhere():
     yq = np.array([[0.9, 1.1], [np.nan, 1.0]])
-    assert study_tab.map_title("(2)", yq, 0.8, np.zeros(0)) == (
+    assert study_plots.map_title("(2)", yq, 0.8, np.zeros(0)) == (
         "Y/Q flange of case (2); above 0.8 everywhere (min 0.900): no red line")
-    assert study_tab.map_title("(2)", yq, 0.8, np.ones(4)) == "Y/Q flange of case (2); red line: Y/Q = 0.8"
+    assert study_plots.map_title("(2)", yq, 0.8, np.ones(4)) == "Y/Q flange of case (2); red line: Y/Q = 0.8"

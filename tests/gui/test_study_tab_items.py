@@ -1,4 +1,4 @@
-"""The Study tab's line plot keeps its items (ykq_gui.study_tab.StudyTab._draw_lines): the curves
+"""The Study tab's line plot keeps its items (ykq_gui.study_plots.StudyLines.draw): the curves
 are made once per set of coupling cases and given new data by every redraw, the crossings'
 crosses and labels are a pool whose spare items are hidden, and the legend holds one entry per
 coupling case however often the plot is drawn."""

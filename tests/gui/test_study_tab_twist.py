@@ -7,7 +7,7 @@ from PySide6.QtCore import Qt
 
 from ykq_engine.studies.run import run_study
 from ykq_engine.studies.study import settings_study
-from ykq_gui import study_tab
+from ykq_gui import study_plots
 
 
 def _run(window, qtbot):
@@ -61,4 +61,4 @@ def test_a_twist_study_shows_the_twisted_yq_its_limit_and_crossings(window, qtbo
     window.doc.edit("twist.enabled", False)
     assert not item.isEnabled() and tab.quantity.currentData() == "YQ_flange"
     assert "twist.enabled" in item.data(Qt.ToolTipRole)
-    assert study_tab.TWIST_QUANTITIES == ("YQ_flange_twist", "dQ_Q0_twist")
+    assert study_plots.TWIST_QUANTITIES == ("YQ_flange_twist", "dQ_Q0_twist")
