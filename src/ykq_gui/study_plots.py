@@ -36,7 +36,7 @@ QUANTITIES = {
                         "worst Y/Q on twisted track [\u2013]",
                         (("Y/Q twist", "yq_twist_limit", 2, ""),)),
     "dQ_Q0_twist": ("max \u0394Q/Q\u2080 twisted track",
-                    "Largest unloading \u0394Q/Q\u2080 of the flanging wheel on twisted track",
+                    "Largest \u0394Q/Q\u2080 of the flanging wheel on twisted track",
                     "\u0394Q/Q\u2080 of the flanging wheel [\u2013]",
                     (("dQ/Q0 twist", "unloading_limit", 2, ""),)),
 }
@@ -57,6 +57,28 @@ def key_text(key: str) -> str:
 
 #: at most about this many points per drawn line (two per bin): far more than a plot is wide
 DRAWN_BINS = 2000
+
+
+
+def _set_title(plot_item: pg.PlotItem, text: str) -> None:
+    """The plot's title in 9 pt."""
+    plot_item.setTitle(text, size="9pt")
+
+
+def _cut_long_titles(plot_item: pg.PlotItem) -> None:
+    """A title wider than the plot is cut at its ends instead of widening the plot's layout
+    beyond its view (which pushed the right end of the x axis and the heat map's colour bar out
+    of sight): the title label asks for no minimum width each time it measures its text (its
+    ``updateMin``, on every new text and every resize)."""
+    label = plot_item.titleLabel
+    measure = label.updateMin
+
+    def update_min() -> None:
+        measure()
+        label.setMinimumWidth(0)
+
+    label.updateMin = update_min
+    update_min()
 
 
 def drawn_points(x: np.ndarray, y: np.ndarray, bins: int = DRAWN_BINS) -> tuple[np.ndarray, np.ndarray]:
@@ -148,6 +170,8 @@ class StudyLines:
         self.plot.setObjectName("study.line_plot")
         lp = self.plot.getPlotItem()
         lp.showGrid(x=True, y=True, alpha=0.25)
+        lp.getAxis("left").enableAutoSIPrefix(False)  # quotients below 1 read as they are, not "(x0.001)"
+        _cut_long_titles(lp)
         self.legend = lp.addLegend(offset=(-10, 10))
         # the line plot's items, made once and given new data by each draw (``draw``)
         self._line_numbers: tuple[int, ...] | None = None  # the coupling cases of the curves
@@ -263,7 +287,7 @@ class StudyLines:
         self._line_texts[where] = text
         lp = self.plot.getPlotItem()
         if where == "title":
-            lp.setTitle(text, size="9pt")
+            _set_title(lp, text)
         else:
             lp.setLabel(where, text)
 
@@ -340,6 +364,7 @@ class StudyMap:
         mp = self.plot.getPlotItem()
         mp.setLabel("bottom", "curve radius R [m]")
         mp.setLabel("left", "speed V [km/h]")
+        _cut_long_titles(mp)
         self.image = pg.ImageItem(axisOrder="col-major")
         mp.addItem(self.image)
         self.colour_bar = pg.ColorBarItem(values=(0.0, 1.0), colorMap=pg.colormap.get("viridis"),
@@ -365,7 +390,7 @@ class StudyMap:
             self.contour.setData([], [])
             self._grid, self._data = None, None
             if problems:
-                mp.setTitle("No heat map (see below)", size="9pt")
+                _set_title(mp, "No heat map (see below)")
             return
         k = min(max(0, index), len(result.cases) - 1)
         yq = np.where(case_admissible(g, k), g.YQ_flange[k], np.nan)  # blank where this case is not assessable
@@ -382,7 +407,7 @@ class StudyMap:
         self.colour_bar.setLevels((lo, hi))
         self.contour_level = limit
         self.contour.setData(*limit_contour(yq, limit, r, v))
-        mp.setTitle(map_title(chosen.split(" ")[0], yq, limit, self.contour.xData), size="9pt")
+        _set_title(mp, map_title(chosen.split(" ")[0], yq, limit, self.contour.xData))
 
     def _hover(self, pos) -> None:
         """The read-out of the point under the cursor (``pos`` in the scene)."""

@@ -136,3 +136,27 @@ def test_a_curve_hidden_from_its_legend_entry_is_shown_again_by_a_redraw(window,
     curve.setVisible(False)  # what a click on the legend's sample does
     tab.quantity.setCurrentIndex(tab.quantity.findData("SumY_abs_kN"))
     assert curve.isVisible() and _curves(plot)[1] is curve
+
+
+def test_a_long_title_keeps_the_axis_end_and_the_colour_bar_in_view(window, qtbot):
+    """The heat map of case (1) has the long title "...: 0.8 not reached (max 0.497): no red line"
+    and the twisted track's unloading a long line-plot title: each title is cut at its ends, so
+    the plots keep their width (the colour bar and the end of the x axis stay inside the view) and
+    the unloading's axis reads 0.1 ... 0.7, not 100 ... 700 "(x0.001)"."""
+    window.resize(1366, 768)
+    window.doc.edit("twist.enabled", True)
+    window.doc.edit("study.key", "twist.twist_per_mille")
+    window.doc.edit("study.start", 0.0)
+    window.doc.edit("study.stop", 10.0)
+    tab = _study(window, qtbot)
+    tab.map_case.setCurrentIndex(0)
+    tab.quantity.setCurrentIndex(tab.quantity.findData("dQ_Q0_twist"))
+    qtbot.wait(50)
+    assert tab.map_plot.getPlotItem().titleLabel.text.startswith("Y/Q flange of case (1); 0.8 not reached")
+    for widget in (tab.map_plot, tab.line_plot):
+        item = widget.getPlotItem()
+        assert item.sceneBoundingRect().right() <= widget.viewport().width() + 1  # the plot fits its view
+    bar = tab.heat_map.colour_bar
+    assert bar.isVisible() and bar.sceneBoundingRect().right() <= tab.map_plot.viewport().width() + 1
+    axis = tab.line_plot.getPlotItem().getAxis("left")
+    assert axis.autoSIPrefixScale == 1.0 and "x0.001" not in axis.labelString()
