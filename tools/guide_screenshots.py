@@ -50,6 +50,7 @@ def tab(win, title):
 
 
 def main(folder: Path) -> None:
+    folder.mkdir(parents=True, exist_ok=True)  # QImage.save into a missing folder fails silently
     app = QApplication.instance() or QApplication([])
     # the window's layout and recent files go to a folder of their own, not the user's settings
     settings = tempfile.mkdtemp(prefix="ykq-screenshots-")
