@@ -81,3 +81,16 @@ def focus(qtbot, win, name, cls=None):
     w.setFocus()
     qtbot.waitUntil(w.hasFocus)
     return w
+
+
+def shown_study(window, qtbot, timeout=60000):
+    """Show the Study tab and wait for the study it starts (or run it again where it is shown
+    already and idle); the tab."""
+    tab = window.study
+    if window.views.currentWidget() is tab and not tab.busy and not tab._again.isActive():
+        with qtbot.waitSignal(tab.finished, timeout=timeout):
+            tab.run()
+        return tab
+    with qtbot.waitSignal(tab.finished, timeout=timeout):
+        window.views.setCurrentWidget(tab)
+    return tab

@@ -16,19 +16,7 @@ from ykq_engine.studies.run import run_study
 from ykq_engine.studies.study import numeric_keys, settings_study
 from ykq_gui import study_plots, study_tab
 
-from .helpers import widget
-
-
-def _study(window, qtbot, timeout=60000):
-    """Show the Study tab and wait for the study it starts."""
-    tab = window.study
-    if window.views.currentWidget() is tab and not tab.busy and not tab._again.isActive():
-        with qtbot.waitSignal(tab.finished, timeout=timeout):
-            tab.run()
-        return tab
-    with qtbot.waitSignal(tab.finished, timeout=timeout):
-        window.views.setCurrentWidget(tab)
-    return tab
+from .helpers import shown_study, widget
 
 
 def _type(qtbot, spin, text):
@@ -42,7 +30,7 @@ def test_a_radius_study_shows_the_engine_numbers_the_crossings_and_the_heat_map(
     window.doc.edit("wagon.pitch_m", 4.0)
     window.doc.edit("method.coupling_model", "front_end")  # the paper's sign: docs/study.md's example
     window.doc.edit("study.count", 26)
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     direct = run_study(settings_study(window.doc.case))
     assert tab.result.study.case == window.doc.case
     for shown, engine in zip(tab.result.cases, direct.cases, strict=True):
@@ -97,7 +85,7 @@ def test_a_radius_study_shows_the_engine_numbers_the_crossings_and_the_heat_map(
 
 
 def test_the_settings_are_inputs_of_the_document_undoable_and_saved(window, qtbot, tmp_path, monkeypatch):
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     combo = widget(window, "study.key")
     keys = [combo.itemData(i) for i in range(combo.count())]
     assert keys == numeric_keys(window.doc.case)
@@ -131,7 +119,7 @@ def test_the_settings_are_inputs_of_the_document_undoable_and_saved(window, qtbo
 
 
 def test_cancel_keeps_the_window_responsive_and_the_previous_result(window, qtbot, monkeypatch):
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     previous = tab.result
     previous_yq = previous.cases[3].YQ_flange.copy()
     tab.live.setChecked(False)
@@ -171,7 +159,7 @@ def test_cancel_keeps_the_window_responsive_and_the_previous_result(window, qtbo
 
 
 def test_a_bad_study_is_refused_with_the_engine_message_and_the_sweep_goes_on(window, qtbot):
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     previous = tab.result
     ends = []
     tab.finished.connect(lambda: ends.append(1))
@@ -206,7 +194,7 @@ def test_a_hidden_tab_runs_nothing_and_catches_up_when_shown(window, qtbot):
     window.doc.edit("wagon.pitch_m", 5.0)
     qtbot.wait(50)
     assert not tab.busy and tab.result is None
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     assert tab.result.study.case == window.doc.case
     # shown and live: an edit runs it again on the new case
     with qtbot.waitSignal(tab.finished, timeout=30000):
@@ -219,7 +207,7 @@ def test_export_study_workbook(window, qtbot, tmp_path, monkeypatch):
     monkeypatch.setattr(QMessageBox, "warning", staticmethod(lambda *a: warned.append(a[2]) or QMessageBox.Ok))
     assert not window.exports.export_study(tmp_path / "none.xlsx")  # no study yet
     assert "no result of this case" in warned[0] and not (tmp_path / "none.xlsx").exists()
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     out = tmp_path / "study.xlsx"
     assert window.exports.export_study(out)
     wb = openpyxl.load_workbook(out)
@@ -235,7 +223,7 @@ def test_the_map_falls_back_when_the_case_cannot_take_its_radii(window, qtbot, m
     # a study over a non-radius input: the heat map over Table 1's radii at the base case
     window.doc.push(window.doc.case.set("study.key", "wagon.pitch_m").set("study.start", 6.0)
                     .set("study.stop", 10.0).set("study.count", 3), "pitch study")
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     assert tab.result.study.axes[0].key == "wagon.pitch_m"
     assert (tab.map.radius_m[0], tab.map.radius_m[-1]) == (100.0, 350.0)
     assert tab.line_plot.getPlotItem().getAxis("bottom").labelText.startswith("Wheelbase a")
@@ -264,14 +252,14 @@ def test_the_limit_contour_follows_the_level_and_leaves_blanks_alone():
 def test_a_range_above_the_limit_everywhere_says_so(window, qtbot):
     window.doc.push(window.doc.case.set("wagon.pitch_m", 4.0).set("study.start", 320.0).set("study.stop", 350.0)
                     .set("study.count", 4), "above the limit")
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     assert ("(4) maximum initial screw tightening: Y/Q flange exceeds 0.8 (Y/Q limit) over the whole range "
             "R = 320 \u2026 350 m") in tab.status.text()
     assert "No limit" not in tab.status.text()
 
 
 def test_a_refusal_stops_a_running_study_and_an_old_result_says_so(window, qtbot, monkeypatch, tmp_path):
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     tab.live.setChecked(False)
     window.doc.push(window.doc.case.set("study.key", "wagon.pitch_m").set("study.start", 4.0)
                     .set("study.stop", 10.0).set("study.count", 5000), "long study")
@@ -298,7 +286,7 @@ def test_a_refusal_stops_a_running_study_and_an_old_result_says_so(window, qtbot
 
 
 def test_inputs_without_effect_are_marked_and_the_note_says_why(window, qtbot):
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     combo = widget(window, "study.key")
     i = combo.findData("coupling[1].force_kN")
     assert combo.itemText(i).endswith("\u2014 no effect here")
@@ -313,7 +301,7 @@ def test_inputs_without_effect_are_marked_and_the_note_says_why(window, qtbot):
 
 
 def test_typed_study_values_are_committed_before_save_and_steps_merge(window, qtbot, tmp_path):
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     stop = widget(window, "study.stop")
     stop.setFocus()
     stop.lineEdit().selectAll()
@@ -328,7 +316,7 @@ def test_typed_study_values_are_committed_before_save_and_steps_merge(window, qt
 
 
 def test_no_enabled_coupling_case_is_a_refusal_not_a_crash(window, qtbot):
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     case = window.doc.case
     for n in range(1, 5):
         case = case.set(f"coupling[{n}].enabled", False)
@@ -339,7 +327,7 @@ def test_no_enabled_coupling_case_is_a_refusal_not_a_crash(window, qtbot):
 
 
 def test_undo_back_to_the_shown_case_makes_the_result_current_again(window, qtbot):
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     summary = tab.status.text()
     with qtbot.waitSignal(tab.finished, timeout=30000):
         _type(qtbot, widget(window, "study.start"), "50")
@@ -367,7 +355,7 @@ def test_undo_back_to_the_shown_case_makes_the_result_current_again(window, qtbo
 def test_a_varying_limit_is_labelled_with_its_range(window, qtbot):
     window.doc.push(window.doc.case.set("study.key", "wagon.wheel_load_t").set("study.start", 1.0)
                     .set("study.stop", 1.6).set("study.count", 4), "wheel load study")
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     tab.quantity.setCurrentIndex(tab.quantity.findData("SumY_abs_kN"))
     labels = [i.toPlainText() for i in tab.line_plot.getPlotItem().items if hasattr(i, "toPlainText")]
     assert "Prud'homme 14.17 \u2026 17.57 kN" in labels
@@ -380,7 +368,7 @@ def test_a_long_study_is_drawn_by_its_peaks(window, qtbot):
     screen has the same highest and lowest value and the same first and last point."""
     window.doc.push(window.doc.case.set("study.key", "coupling[4].force_kN").set("study.start", 0.0)
                     .set("study.stop", 400.0).set("study.count", 100000), "long study")
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     line = [i for i in tab.line_plot.getPlotItem().listDataItems() if i.name()][3]
     x, y = line.getData()
     full = tab.result.cases[3].YQ_flange
@@ -412,7 +400,7 @@ def test_the_heat_map_title_says_when_the_limit_is_not_reached(window, qtbot):
     """Case (4) of the paper case crosses 0.8 on the map: a red line, and the title names it; case
     (1) (no coupling moment) stays below 0.8 at every radius and speed: no red line, and the title
     says so with its largest value instead of promising a line."""
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     title = tab.map_plot.getPlotItem().titleLabel
     assert tab.map_case.currentText().startswith("(4)")
     assert tab.contour.getData()[0].size > 0

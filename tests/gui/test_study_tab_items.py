@@ -6,15 +6,7 @@ coupling case however often the plot is drawn."""
 import numpy as np
 import pyqtgraph as pg
 
-
-def _study(window, qtbot):
-    tab = window.study
-    with qtbot.waitSignal(tab.finished, timeout=60000):
-        if window.views.currentWidget() is tab:
-            tab.run()
-        else:
-            window.views.setCurrentWidget(tab)
-    return tab
+from .helpers import shown_study
 
 
 def _texts(plot):
@@ -37,7 +29,7 @@ def test_a_redraw_reuses_the_curves_and_hides_the_spare_crossing_labels(window, 
     window.doc.edit("wagon.pitch_m", 4.0)
     window.doc.edit("method.coupling_model", "front_end")  # docs/study.md's example: crossings
     window.doc.edit("study.count", 26)
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     plot = tab.line_plot.getPlotItem()
     curves = [id(i) for i in _curves(plot)]
     assert len(curves) == 4
@@ -53,7 +45,7 @@ def test_a_redraw_reuses_the_curves_and_hides_the_spare_crossing_labels(window, 
     assert _texts(plot)[0] == shown
     # a study that ends before R = 298 m: one crossing of Prud'homme's limit is left
     window.doc.edit("study.stop", 250.0)
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     assert [id(i) for i in _curves(plot)] == curves
     assert tab.quantity.currentData() == "SumY_abs_kN"
     shown, hidden = _texts(plot)
@@ -75,7 +67,7 @@ def test_the_rings_of_points_not_assessable_are_hidden_where_every_point_is(wind
     for key, value in (("wagon.pitch_m", 4.0), ("method.coupling_model", "front_end"), ("study.count", 26),
                        ("coupling[4].force_kN", 150.0), ("coupling[4].bg_m", 0.634)):
         window.doc.edit(key, value)
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     plot = tab.line_plot.getPlotItem()
 
     def rings():
@@ -90,13 +82,13 @@ def test_the_rings_of_points_not_assessable_are_hidden_where_every_point_is(wind
     np.testing.assert_array_equal(shown[0].yData, c4.YQ_flange[bad])
     window.doc.undo_stack.undo()
     window.doc.undo_stack.undo()  # case (4) as the paper has it: every point assessable
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     assert not bool(np.any(~tab.result.cases[3].all_admissible))
     assert rings() == []
 
 
 def test_the_legend_has_one_entry_per_coupling_case_after_redraws(window, qtbot):
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     plot = tab.line_plot.getPlotItem()
 
     def entries():
@@ -108,19 +100,19 @@ def test_the_legend_has_one_entry_per_coupling_case_after_redraws(window, qtbot)
     for key in ("SumY_abs_kN", "Y1_kN", "YQ_flange", "SumY_abs_kN", "YQ_flange"):
         tab.quantity.setCurrentIndex(tab.quantity.findData(key))
     tab._draw_lines()
-    tab = _study(window, qtbot)  # the same study again
+    tab = shown_study(window, qtbot)  # the same study again
     assert [t for _i, t in entries()] == expected() and len(expected()) == 4
     assert [i for i, _t in entries()] == _curves(plot)  # each entry is the sample of its own curve
     window.doc.edit("coupling[2].enabled", False)
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     assert [t for _i, t in entries()] == expected() and [c.number for c in tab.result.cases] == [1, 3, 4]
     assert [i for i, _t in entries()] == _curves(plot) and len(_curves(plot)) == 3
     window.doc.edit("coupling[3].label", "renamed case")
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     assert [t for _i, t in entries()] == expected() and "(3) renamed case" in expected()
     assert [i.name() for i in _curves(plot)] == expected()
     window.doc.edit("coupling[2].enabled", True)
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     for key in ("SumY_abs_kN", "YQ_flange"):
         tab.quantity.setCurrentIndex(tab.quantity.findData(key))
     assert [t for _i, t in entries()] == expected() and len(entries()) == 4
@@ -130,7 +122,7 @@ def test_the_legend_has_one_entry_per_coupling_case_after_redraws(window, qtbot)
 def test_a_curve_hidden_from_its_legend_entry_is_shown_again_by_a_redraw(window, qtbot):
     """As when every redraw made new curves: a click on a legend entry hides its curve until
     the next redraw."""
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     plot = tab.line_plot.getPlotItem()
     curve = _curves(plot)[1]
     curve.setVisible(False)  # what a click on the legend's sample does
@@ -148,7 +140,7 @@ def test_a_long_title_keeps_the_axis_end_and_the_colour_bar_in_view(window, qtbo
     window.doc.edit("study.key", "twist.twist_per_mille")
     window.doc.edit("study.start", 0.0)
     window.doc.edit("study.stop", 10.0)
-    tab = _study(window, qtbot)
+    tab = shown_study(window, qtbot)
     tab.map_case.setCurrentIndex(0)
     tab.quantity.setCurrentIndex(tab.quantity.findData("dQ_Q0_twist"))
     qtbot.wait(50)

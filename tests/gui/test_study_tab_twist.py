@@ -9,15 +9,7 @@ from ykq_engine.studies.run import run_study
 from ykq_engine.studies.study import settings_study
 from ykq_gui import study_plots
 
-
-def _run(window, qtbot):
-    tab = window.study
-    with qtbot.waitSignal(tab.finished, timeout=60000):
-        if window.views.currentWidget() is tab:
-            tab.run()
-        else:
-            window.views.setCurrentWidget(tab)
-    return tab
+from .helpers import shown_study
 
 
 def test_a_twist_study_shows_the_twisted_yq_its_limit_and_crossings(window, qtbot, tmp_path):
@@ -31,7 +23,7 @@ def test_a_twist_study_shows_the_twisted_yq_its_limit_and_crossings(window, qtbo
     for k, v in (("study.key", "twist.twist_per_mille"), ("study.start", 0.0), ("study.stop", 10.0),
                  ("study.count", 51)):
         window.doc.edit(k, v)
-    tab = _run(window, qtbot)
+    tab = shown_study(window, qtbot)
     direct = run_study(settings_study(window.doc.case))
     tab.quantity.setCurrentIndex(tab.quantity.findData("YQ_flange_twist"))
     plot = tab.line_plot.getPlotItem()
