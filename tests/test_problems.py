@@ -203,7 +203,12 @@ def test_studies_have_their_codes():
     def codes(start, stop, count=5):
         return [(p.key, p.code) for p in study_problems(Study(PAPER, (Axis(RADIUS, start, stop, count),)))]
 
-    assert codes(50.0, 150.0) == [(RADIUS, P.RANGE)]
+    # below Table 1 from 50 m, as validate says of R = 90 m: an over-widening given allows it
+    assert codes(50.0, 150.0) == [(RADIUS, P.BEYOND_TABLE1)]
+    assert codes(40.0, 150.0) == [(RADIUS, P.RANGE)]  # below any radius
+    (low,) = study_problems(Study(PAPER, (Axis(RADIUS, 90.0, 150.0, 5),)))
+    assert low.value == 90.0 and low.message.endswith(
+        "(Table 1; give track.overwidening_mm for tighter curves, then from 50 m)")
     assert codes(150.0, 600.0) == [(RADIUS, P.BEYOND_TABLE1)]
     assert codes(150.0, math.inf) == [(RADIUS, P.TYPE)]
     assert codes(100.0, 350.0, 0) == [(RADIUS, P.RANGE)]

@@ -56,7 +56,9 @@ def test_a_radius_study_from_50_m_with_the_over_widening_given():
     from ykq_engine.studies.run import run_study
     from ykq_engine.studies.study import Axis, Study, study_problems
     refused = study_problems(Study(at(150), (Axis("track.radius_m", 50.0, 150.0, 5),)))
-    assert refused == [("track.radius_m", 50.0, "start: must be between 100 and 350 m")]
+    assert refused == [("track.radius_m", 50.0, "start: must be between 100 and 350 m (Table 1; give "
+                                                 "track.overwidening_mm for tighter curves, then from 50 m)")]
+    assert refused[0].code == "beyond_table1"
     case = at(150, 30.0)
     study = Study(case, (Axis("track.radius_m", 50.0, 150.0, 5),))
     assert study_problems(study) == []

@@ -169,7 +169,8 @@ def test_a_bad_study_is_refused_with_the_engine_message_and_the_sweep_goes_on(wi
     assert ends == [1]  # refused by the engine's study check: one end
     assert window.doc.case.study.start == 50.0
     assert tab.result is previous
-    assert tab.status.text() == ("Study refused: track.radius_m = 50: start: must be between 100 and 350 m; "
+    assert tab.status.text() == ("Study refused: track.radius_m = 50: start: must be between 100 and 350 m "
+                                 "(Table 1; give track.overwidening_mm for tighter curves, then from 50 m); "
                                  "the previous result is kept.")
     start = widget(window, "study.start")
     assert start.property("invalid") is True and "must be between 100 and 350 m" in start.toolTip()

@@ -181,9 +181,9 @@ PARTS = ("count", "start", "stop")
 def end_problems(case: Case, a: Axis) -> list[tuple[str, Problem]]:
     """The problems of a swept input's own values, each with the part it is about (``PARTS``):
     a count that is not a whole number from 1 to MAX_COUNT, ends that are not finite numbers or
-    lie outside the key's range (BEYOND_TABLE1 for a radius above Table 1 while the over-widening
-    comes from it); the messages without the part's name (``part_problem`` names it, as
-    ``study_problems`` does). ``a.key`` must be one a study can sweep (``_key_problems``)."""
+    lie outside the key's range (BEYOND_TABLE1 for a radius below or above Table 1 that an
+    over-widening given would allow, while the over-widening comes from Table 1); the messages
+    without the part's name (``part_problem`` names it, as ``study_problems`` does). ``a.key`` must be one a study can sweep (``_key_problems``)."""
     spec = FIELDS[spec_key(a.key)]
     count_problem = _count_problem(a.key, a.count)
     if count_problem:
@@ -202,6 +202,10 @@ def end_problems(case: Case, a: Axis) -> list[tuple[str, Problem]]:
             if a.key == RADIUS_KEY and hi == spec.maximum and v > hi:
                 msg += f" (Table 1; {TABLE1_ADVICE} for wider curves, then up to " \
                        f"{RADIUS_MAX_WITH_EXPLICIT_S_M:g} m)"
+                code = BEYOND_TABLE1
+            elif a.key == RADIUS_KEY and lo == spec.minimum and RADIUS_MIN_WITH_EXPLICIT_S_M <= v < lo:
+                msg += f" (Table 1; {TABLE1_ADVICE} for tighter curves, then from " \
+                       f"{RADIUS_MIN_WITH_EXPLICIT_S_M:g} m)"
                 code = BEYOND_TABLE1
             out.append((name, Problem(a.key, v, msg, code)))
     return out
