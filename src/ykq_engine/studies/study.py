@@ -183,7 +183,8 @@ def end_problems(case: Case, a: Axis) -> list[tuple[str, Problem]]:
     a count that is not a whole number from 1 to MAX_COUNT, ends that are not finite numbers or
     lie outside the key's range (BEYOND_TABLE1 for a radius below or above Table 1 that an
     over-widening given would allow, while the over-widening comes from Table 1); the messages
-    without the part's name (``part_problem`` names it, as ``study_problems`` does). ``a.key`` must be one a study can sweep (``_key_problems``)."""
+    without the part's name (``part_problem`` names it, as ``study_problems`` does). ``a.key``
+    must be one a study can sweep (``_key_problems``)."""
     spec = FIELDS[spec_key(a.key)]
     count_problem = _count_problem(a.key, a.count)
     if count_problem:
