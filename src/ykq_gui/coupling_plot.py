@@ -4,6 +4,8 @@ train force), the case's radius marked. The widget draws what the engine gives; 
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt
@@ -26,6 +28,24 @@ def radii_for(radius_m: float | None) -> np.ndarray:
         hi = max(R_MAX_M, float(radius_m))
         lo = min(R_MIN_M, max(RADIUS_MIN_WITH_EXPLICIT_S_M, R_STEP_M * np.floor(float(radius_m) / R_STEP_M)))
     return np.arange(lo, hi + 0.5 * R_STEP_M, R_STEP_M)
+
+
+class _Markers(pg.PlotDataItem):
+    """The markers at the case's radius, set when the diagram is shown or the data is read
+    (``getData``): the engine's F at that radius is not computed on every edit of a hidden tab."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self.pending: Callable[[], None] | None = None  # sets the data
+
+    def catch_up(self) -> None:
+        if self.pending is not None:
+            set_data, self.pending = self.pending, None
+            set_data()
+
+    def getData(self):  # noqa: N802 (pyqtgraph's name)
+        self.catch_up()
+        return super().getData()
 
 
 class CouplingForcePlot(pg.PlotWidget):
@@ -56,8 +76,9 @@ class CouplingForcePlot(pg.PlotWidget):
             if dash is not None:
                 pen.setDashPattern(list(dash))
             self.curves[level] = pi.plot([], [], pen=pen, name=f"screw {level}", connect="finite")
-        self.markers = pi.plot([], [], pen=None, symbol="o", symbolSize=7,
-                               symbolBrush=[c for _, c, _ in LEVELS], symbolPen="w")
+        self.markers = _Markers([], [], pen=None, symbol="o", symbolSize=7,
+                                symbolBrush=[c for _, c, _ in LEVELS], symbolPen="w")
+        pi.addItem(self.markers)
         self.radius_line = pg.InfiniteLine(angle=90, movable=False, pen=pg.mkPen("#37474f", width=1,
                                                                                    style=Qt.PenStyle.DashLine))
         pi.addItem(self.radius_line)
@@ -91,9 +112,19 @@ class CouplingForcePlot(pg.PlotWidget):
         if marked == self._marked:
             return
         self._marked = marked
-        if valid is not None and r is not None:  # marked
-            at = cg.force_against_radius(valid, [r], tuple(lv for lv, _, _ in LEVELS))
-            f = [float(at[lv].inner_force_kN[0]) for lv, _, _ in LEVELS]
-            self.markers.setData([r] * len(f), f)
+        if valid is not None and r is not None:  # marked: when shown or read
+            self.markers.pending = lambda: self._mark(valid, r)
+            if self.isVisible():
+                self.markers.catch_up()
         else:
+            self.markers.pending = None
             self.markers.setData([], [])
+
+    def _mark(self, geometry: cg.CouplingGeometry, radius_m: float) -> None:
+        at = cg.force_against_radius(geometry, [radius_m], tuple(lv for lv, _, _ in LEVELS))
+        f = [float(at[lv].inner_force_kN[0]) for lv, _, _ in LEVELS]
+        self.markers.setData([radius_m] * len(f), f)
+
+    def showEvent(self, event) -> None:  # noqa: N802 (Qt's name)
+        self.markers.catch_up()  # the markers of the radius edited while the tab was hidden
+        super().showEvent(event)

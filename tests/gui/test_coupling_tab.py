@@ -211,3 +211,26 @@ def test_back_to_entered_forces_without_a_bg_asks_for_one(new_window, qtbot):
     type_value(qtbot, window, "coupling[2].bg_m", 0.6)
     assert window.problems == [] and window.doc.case.couplings[1].bg_m == 0.6
     assert label_value(window, 2, "M_TLC_kNm") == format_number(0.6 * 80.0, RESULT_DECIMALS)
+
+
+def test_a_hidden_diagram_marks_the_radius_when_shown(window):
+    """An R edit while the Coupling tab is hidden leaves the markers to the tab's showing (no
+    engine call for a hidden diagram on every edit); shown, they are the engine's at that R."""
+    forms, plot = window.forms, window.forms.coupling.plot
+    coupling_tab = next(i for i in range(forms.count()) if forms.tabText(i) == "Coupling")
+    forms.setCurrentIndex(0)
+    window.doc.edit("track.radius_m", 260.0)
+    assert window.wait_for_result()
+    assert not plot.isVisible() and plot.markers.pending is not None
+    assert plot.radius_line.value() == 260.0  # the line moves at once
+    forms.setCurrentIndex(coupling_tab)
+    assert plot.isVisible() and plot.markers.pending is None
+    at = cg.force_against_radius(coupling.geometry_of(window.doc.case), [260.0])
+    x, y = plot.markers.getData()
+    np.testing.assert_array_equal(x, [260.0] * 3)
+    np.testing.assert_array_equal(y, [at[lv].inner_force_kN[0] for lv in ("none", "half", "full")])
+    # shown, an edit marks at once
+    window.doc.edit("track.radius_m", 270.0)
+    assert window.wait_for_result()
+    assert plot.markers.pending is None
+    forms.setCurrentIndex(0)
