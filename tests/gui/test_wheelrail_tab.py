@@ -302,3 +302,18 @@ def test_the_wheel_over_a_plot_scrolls_the_panel_until_the_plot_is_clicked(pair_
     at = bar.value()
     _wheel(p.plot, steps=3 if at > 0 else -3)
     assert bar.value() != at
+
+
+def test_a_table_case_reads_the_bundled_pair_once(window, monkeypatch):
+    """The Wheel & rail tab of a Δr-table case offers the bundled pair's profiles: read once,
+    not on every refresh of the forms (it parses the bundled files)."""
+    calls = []
+    real = pp.bundled_pair
+    monkeypatch.setattr(pp, "bundled_pair", lambda: calls.append(1) or real())
+    assert not pp.is_pair(window.doc.case.contact.profile)  # the paper case: a table
+    for radius in (200.0, 210.0, 220.0):
+        window.doc.edit("track.radius_m", radius)
+        assert window.wait_for_result()
+    assert len(calls) <= 1
+    wheel = widget(window, "contact.profile.wheel", QComboBox)
+    assert wheel.currentData() == real().wheel.spec

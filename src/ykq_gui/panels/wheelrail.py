@@ -88,6 +88,7 @@ class WheelRailPanel(Panel):
         self._shown_profile = None
         self._shown_s = None
         self._last_pair = None  # the pair to come back to after choosing a table
+        self._bundled_pair = None  # pp.bundled_pair(), read once: it parses the bundled files
         self._build_choice()
         self._build_plots()
         self._build_setup()
@@ -296,7 +297,11 @@ class WheelRailPanel(Panel):
 
     def _current_pair(self):
         p = self._case.contact.profile if self._case is not None else None
-        return p if pp.is_pair(p) else (self._last_pair or pp.bundled_pair())
+        if pp.is_pair(p):
+            return p
+        if self._last_pair is None and self._bundled_pair is None:
+            self._bundled_pair = pp.bundled_pair()  # a table case's choices, on every refresh
+        return self._last_pair or self._bundled_pair
 
     def _combo_chosen(self, kind: str, i: int) -> None:
         spec = self.combos[kind].itemData(i)
@@ -396,22 +401,33 @@ class WheelRailPanel(Panel):
         self._draw_contact()
 
     def _show_combos(self) -> None:
+        """The wheel and rail choices of the case's pair: the items rebuilt only when they change
+        (every refresh of the forms comes here), the choice and the tooltip set when they differ."""
         pair = self._current_pair()
+        tip_role = Qt.ItemDataRole.ToolTipRole
         for kind, combo in self.combos.items():
             ref = pair.ref(kind)
-            combo.blockSignals(True)
-            combo.clear()
-            for name in pp.BUNDLED_BY_KIND[kind]:
-                combo.addItem(f"{name} (bundled)", name)
+            items: list[tuple[str, object, object]] = [(f"{name} (bundled)", name, None)
+                                                       for name in pp.BUNDLED_BY_KIND[kind]]
             if not ref.bundled:
-                combo.addItem(Path(ref.path).name, ref.spec)
-                combo.setItemData(combo.count() - 1, ref.path, Qt.ItemDataRole.ToolTipRole)
-            combo.addItem("other file\u2026", _OTHER_FILE)
+                items.append((Path(ref.path).name, ref.spec, ref.path))
+            items.append(("other file\u2026", _OTHER_FILE, None))
+            combo.blockSignals(True)
+            shown = [(combo.itemText(i), combo.itemData(i), combo.itemData(i, tip_role)) for i in range(combo.count())]
+            if shown != items:
+                combo.clear()
+                for text, data, tip in items:
+                    combo.addItem(text, data)
+                    if tip is not None:
+                        combo.setItemData(combo.count() - 1, tip, tip_role)
             i = combo.findData(ref.spec)
             if i < 0:  # a bundled alias (UIC60)
                 i = combo.findData(BUNDLED_ALIASES.get(ref.spec, ref.spec))
-            combo.setCurrentIndex(max(i, 0))
-            combo.setToolTip(f"{L.tooltip(combo.objectName())}<br>now: {_html(ref.path or ref.points.source)}")
+            if combo.currentIndex() != max(i, 0):
+                combo.setCurrentIndex(max(i, 0))
+            tip_text = f"{L.tooltip(combo.objectName())}<br>now: {_html(ref.path or ref.points.source)}"
+            if combo.toolTip() != tip_text:
+                combo.setToolTip(tip_text)
             combo.blockSignals(False)
 
     def _show_figures(self, case, derived, geo, error) -> None:
