@@ -4,9 +4,13 @@ value stays smooth), and the time from starting Python to the first drawn main w
 < 2 s). Runs offscreen unless a display is asked for with QT_QPA_PLATFORM. The machine's load
 shows in the figures: on 2 shared cores, compare the quartiles too.
 
-Where an edit's time goes (py-spy, the paper case): the engine's sweep
-about 2 ms, the diagrams' data and texts about 2 ms, their drawing about 4-5 ms (curves and
-markers; axes and texts are cached pixmaps), the results table about 2 ms (cells and drawing).
+Where an edit's time goes (timed per call, the paper case, medians): the engine's sweep about
+3.7 ms and its verdict (assess) 2.4 ms; the forms' refresh 1 ms (the Coupling tab's markers at
+the radius, an engine solve of about 3 ms, wait until that tab is shown; the Wheel & rail tab
+reads the bundled profiles once); the Study and S-curve tabs' set_case 0.6 ms; the diagrams'
+data and texts 1.5 ms and their drawing about 1 ms each (curves and markers; axes and texts are
+cached pixmaps); the results table 1 ms (cells); the rest Qt's event handling and painting of the
+other widgets (the table, the status bar).
 
     python benchmarks/bench_gui.py
 """
