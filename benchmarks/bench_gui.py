@@ -1,5 +1,5 @@
 """GUI latency: median time from an edit (track.radius_m set through its widget, the paper case)
-to both redrawn diagrams over 50 edits (goal <= 16 ms, one 60 Hz frame, issue 11: dragging a
+to both redrawn diagrams over 50 edits (goal <= 16 ms, one 60 Hz frame: dragging a
 value stays smooth), and the time from starting Python to the first drawn main window (goal
 < 2 s). Runs offscreen unless a display is asked for with QT_QPA_PLATFORM. The machine's load
 shows in the figures: on 2 shared cores, compare the quartiles too.
