@@ -14,7 +14,7 @@ import pytest
 from PySide6.QtWidgets import QAbstractSpinBox, QCheckBox, QComboBox, QMessageBox
 
 import ykq_engine
-from ykq_engine.profiles import contact_geometry as wr, pair as pp
+from ykq_engine.profiles import contact_geometry as wr, files as profile_files, pair as pp
 
 from .helpers import assert_plots_equal, engine, type_value, widget
 
@@ -305,15 +305,16 @@ def test_the_wheel_over_a_plot_scrolls_the_panel_until_the_plot_is_clicked(pair_
 
 
 def test_a_table_case_reads_the_bundled_pair_once(window, monkeypatch):
-    """The Wheel & rail tab of a Δr-table case offers the bundled pair's profiles: read once,
-    not on every refresh of the forms (it parses the bundled files)."""
+    """The Wheel & rail tab of a Δr-table case offers the bundled pair's profiles: the bundled
+    files are parsed once (profiles.files caches them), not on every refresh of the forms."""
     calls = []
-    real = pp.bundled_pair
-    monkeypatch.setattr(pp, "bundled_pair", lambda: calls.append(1) or real())
+    real = profile_files._parse_definition
+    monkeypatch.setattr(profile_files, "_parse_definition", lambda *a: calls.append(1) or real(*a))
+    profile_files._bundled.cache_clear()
     assert not pp.is_pair(window.doc.case.contact.profile)  # the paper case: a table
     for radius in (200.0, 210.0, 220.0):
         window.doc.edit("track.radius_m", radius)
         assert window.wait_for_result()
-    assert len(calls) <= 1
+    assert len(calls) <= 2  # the wheel and the rail, once each
     wheel = widget(window, "contact.profile.wheel", QComboBox)
-    assert wheel.currentData() == real().wheel.spec
+    assert wheel.currentData() == pp.bundled_pair().wheel.spec

@@ -46,6 +46,7 @@ geometry of a TOML definition (its coordinates and segments) is ``profiles.defin
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 import os
@@ -188,6 +189,13 @@ def bundled_profile(name: str) -> ProfilePoints:
     if key not in BUNDLED:
         raise ValueError(f"unknown bundled profile '{name}': choose one of "
                          + ", ".join(list(BUNDLED) + list(BUNDLED_ALIASES)))
+    return _bundled(key)
+
+
+@functools.cache
+def _bundled(key: str) -> ProfilePoints:
+    """The bundled profile ``key`` of BUNDLED, parsed once per process (ProfilePoints is frozen:
+    every reader shares it; the GUI's forms ask for the bundled pair on every refresh)."""
     res = resources.files("ykq_engine").joinpath(f"data/profiles/{BUNDLED[key]}")
     return _parse_definition(res.read_text("utf-8"), f"bundled:{BUNDLED[key]}")
 

@@ -88,7 +88,6 @@ class WheelRailPanel(Panel):
         self._shown_profile = None
         self._shown_s = None
         self._last_pair = None  # the pair to come back to after choosing a table
-        self._bundled_pair = None  # pp.bundled_pair(), read once: it parses the bundled files
         self._build_choice()
         self._build_plots()
         self._build_setup()
@@ -297,11 +296,7 @@ class WheelRailPanel(Panel):
 
     def _current_pair(self):
         p = self._case.contact.profile if self._case is not None else None
-        if pp.is_pair(p):
-            return p
-        if self._last_pair is None and self._bundled_pair is None:
-            self._bundled_pair = pp.bundled_pair()  # a table case's choices, on every refresh
-        return self._last_pair or self._bundled_pair
+        return p if pp.is_pair(p) else (self._last_pair or pp.bundled_pair())
 
     def _combo_chosen(self, kind: str, i: int) -> None:
         spec = self.combos[kind].itemData(i)
