@@ -5,6 +5,7 @@ uniform curve beside the twisted track); applied to every array of an ``Equilibr
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import fields, replace
 from typing import Any
 
@@ -13,6 +14,7 @@ import numpy.typing as npt
 
 from . import axle, equilibrium
 from .axle_views import MappedAxle
+from .equilibrium import StateNumbers
 
 
 class EndMajor:
@@ -39,16 +41,10 @@ class EndMajor:
 
     def equilibrium(self, eq: equilibrium.Equilibrium) -> equilibrium.Equilibrium:
         """``eq`` with every array end-major (the axle states' fields when first read)."""
-        values: dict[str, Any] = {}
-        for f in fields(equilibrium.Equilibrium):
-            v = getattr(eq, f.name)
-            if isinstance(v, axle.AxleState):
-                values[f.name] = MappedAxle(v, self)
-            elif f.name == "alternatives":  # compact arrays over ``where`` in C order: unchanged
-                values[f.name] = tuple(replace(a, where=self(a.where)) for a in v)
-            else:
-                values[f.name] = self(v)
-        return equilibrium.Equilibrium(**values)
+        return _mapped(eq, self, self._alternative)
+
+    def _alternative(self, a: StateNumbers) -> StateNumbers | None:
+        return replace(a, where=self(a.where))  # compact arrays over ``where`` in C order: unchanged
 
 
 class Taken:
@@ -69,20 +65,28 @@ class Taken:
     def equilibrium(self, eq: equilibrium.Equilibrium) -> equilibrium.Equilibrium:
         """``eq`` at the index (the axle states' fields when first read; an alternative state's
         numbers, compact over its points in C order, those of the points at the index)."""
-        values: dict[str, Any] = {}
-        for f in fields(equilibrium.Equilibrium):
-            v = getattr(eq, f.name)
-            if isinstance(v, axle.AxleState):
-                values[f.name] = MappedAxle(v, self)
-            elif f.name == "alternatives":
-                alternatives = []
-                for a in v:
-                    at = np.nonzero(a.where)[a.where.ndim + self.axis] == self.index
-                    if np.any(at):
-                        alternatives.append(replace(a, where=self(a.where), **{
-                            g.name: getattr(a, g.name)[at] for g in fields(a)
-                            if g.name not in ("configuration", "where")}))
-                values[f.name] = tuple(alternatives)
-            else:
-                values[f.name] = self(v)
-        return equilibrium.Equilibrium(**values)
+        return _mapped(eq, self, self._alternative)
+
+    def _alternative(self, a: StateNumbers) -> StateNumbers | None:
+        at = np.nonzero(a.where)[a.where.ndim + self.axis] == self.index
+        if not np.any(at):
+            return None
+        return replace(a, where=self(a.where), **{g.name: getattr(a, g.name)[at] for g in fields(a)
+                                                  if g.name not in ("configuration", "where")})
+
+
+def _mapped(eq: equilibrium.Equilibrium, fn: Callable[[npt.ArrayLike], npt.NDArray[Any]],
+            alternative: Callable[[StateNumbers], StateNumbers | None]
+            ) -> equilibrium.Equilibrium:
+    """``eq`` with ``fn`` of every array (the axle states' fields when first read) and each
+    alternative state as ``alternative`` gives it (None: not among the points kept)."""
+    values: dict[str, Any] = {}
+    for f in fields(equilibrium.Equilibrium):
+        v = getattr(eq, f.name)
+        if isinstance(v, axle.AxleState):
+            values[f.name] = MappedAxle(v, fn)
+        elif f.name == "alternatives":
+            values[f.name] = tuple(m for m in map(alternative, v) if m is not None)
+        else:
+            values[f.name] = fn(v)
+    return equilibrium.Equilibrium(**values)
